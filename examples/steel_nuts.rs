@@ -35,7 +35,7 @@ mod common;
 
 use common::cli::{self, Args, group};
 use common::svg;
-use dem_core::contact::{ContactForce, ContactInput, ContactPair, ParameterError};
+use dem_core::contact::{ContactInput, ContactPair, ContactResponse, InvalidValue};
 use dem_core::mesh::steel_nut_specimen;
 use dem_core::prelude::*;
 use std::fmt::Write as _;
@@ -97,7 +97,7 @@ struct SofterNut {
 }
 
 impl SofterNut {
-    fn new(particle: u32) -> Result<Self, ParameterError> {
+    fn new(particle: u32) -> Result<Self, InvalidValue> {
         let tangential = CoulombSpring::new(2.9e6, 0.29)?;
         Ok(Self {
             law: Composite::new(FengOwen::new(1e10, 0.0)?, tangential),
@@ -110,7 +110,7 @@ impl SofterNut {
 impl ContactLaw for SofterNut {
     type State = <Nuts as ContactLaw>::State;
 
-    fn force(&self, c: &ContactInput<'_>, state: &mut Self::State) -> ContactForce {
+    fn force(&self, c: &ContactInput<'_>, state: &mut Self::State) -> ContactResponse {
         let softened = match c.pair {
             ContactPair::Particles(i, j) => i == self.particle || j == self.particle,
             ContactPair::Wall { particle, .. } => particle == self.particle,
@@ -122,7 +122,7 @@ impl ContactLaw for SofterNut {
         }
     }
 
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         self.law.validate()?;
         self.softer.validate()
     }

@@ -2,10 +2,10 @@
 //! [`DamageBeam`](crate::DamageBeam): elastic constants, cross-section, the deformation
 //! measured in the frame of the current chord, and the end forces.
 
+use dem_geom::InvalidValue;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use crate::check::{invalid, positive, require};
 use crate::{BondGeometry, BondKinematics, BondStiffness, CohesionError};
 
 /// The elastic constants of a beam: Young's modulus E and shear modulus G (Pa in SI).
@@ -63,8 +63,8 @@ impl BeamElasticity {
     /// ```
     pub fn new(youngs_modulus: f64, shear_modulus: f64) -> Result<Self, CohesionError> {
         Ok(Self {
-            youngs_modulus: positive(Self::NAME, "youngs_modulus", youngs_modulus)?,
-            shear_modulus: positive(Self::NAME, "shear_modulus", shear_modulus)?,
+            youngs_modulus: InvalidValue::positive(Self::NAME, "youngs_modulus", youngs_modulus)?,
+            shear_modulus: InvalidValue::positive(Self::NAME, "shear_modulus", shear_modulus)?,
         })
     }
 
@@ -77,8 +77,8 @@ impl BeamElasticity {
     ///     "BeamElasticity: `poisson_ratio` = 0.6 is invalid: must lie in (-1, 0.5]");
     /// ```
     pub fn from_poisson(youngs_modulus: f64, poisson_ratio: f64) -> Result<Self, CohesionError> {
-        let e = positive(Self::NAME, "youngs_modulus", youngs_modulus)?;
-        let nu = require(
+        let e = InvalidValue::positive(Self::NAME, "youngs_modulus", youngs_modulus)?;
+        let nu = InvalidValue::require(
             Self::NAME,
             "poisson_ratio",
             poisson_ratio,
@@ -187,10 +187,10 @@ impl BeamSection {
         shear_area: f64,
     ) -> Result<Self, CohesionError> {
         Ok(Self {
-            height: positive(Self::NAME, "height", height)?,
-            area: positive(Self::NAME, "area", area)?,
-            inertia: positive(Self::NAME, "inertia", inertia)?,
-            shear_area: positive(Self::NAME, "shear_area", shear_area)?,
+            height: InvalidValue::positive(Self::NAME, "height", height)?,
+            area: InvalidValue::positive(Self::NAME, "area", area)?,
+            inertia: InvalidValue::positive(Self::NAME, "inertia", inertia)?,
+            shear_area: InvalidValue::positive(Self::NAME, "shear_area", shear_area)?,
         })
     }
 
@@ -202,8 +202,8 @@ impl BeamSection {
     /// assert!(BeamSection::rectangular(2.0, -3.0).is_err());
     /// ```
     pub fn rectangular(height: f64, width: f64) -> Result<Self, CohesionError> {
-        let h = positive(Self::NAME, "height", height)?;
-        let w = positive(Self::NAME, "width", width)?;
+        let h = InvalidValue::positive(Self::NAME, "height", height)?;
+        let w = InvalidValue::positive(Self::NAME, "width", width)?;
         let area = h * w;
         Self::new(
             h,
@@ -226,14 +226,15 @@ impl BeamSection {
     pub fn from_geometry(geometry: &BondGeometry) -> Result<Self, CohesionError> {
         let h = (geometry.edge[1] - geometry.edge[0]).length();
         if !(h.is_finite() && h > 0.0) {
-            return Err(invalid(
+            return Err(InvalidValue::new(
                 Self::NAME,
                 "edge length",
                 h,
                 "the shared edge must have a positive, finite length",
-            ));
+            )
+            .into());
         }
-        let t = positive(Self::NAME, "thickness", geometry.thickness)?;
+        let t = InvalidValue::positive(Self::NAME, "thickness", geometry.thickness)?;
         Self::rectangular(h, t)
     }
 
@@ -341,16 +342,17 @@ impl Beam {
         let chord = geometry.centres[1] - geometry.centres[0];
         let length = chord.length();
         if !(length.is_finite() && length > 0.0) {
-            return Err(invalid(
+            return Err(InvalidValue::new(
                 model,
                 "beam length",
                 length,
                 "the centres must be distinct and finite",
-            ));
+            )
+            .into());
         }
         for a in geometry.angles {
             if !a.is_finite() {
-                return Err(invalid(model, "angles", a, "must be finite"));
+                return Err(InvalidValue::new(model, "angles", a, "must be finite").into());
             }
         }
         let ei = elasticity.youngs_modulus * section.inertia;

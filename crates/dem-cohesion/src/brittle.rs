@@ -1,9 +1,9 @@
 //! The brittle Timoshenko beam lattice (paper Section 4.1).
 
+use dem_geom::InvalidValue;
 use serde::{Deserialize, Serialize};
 
 use crate::beam::{Beam, BeamDeformation, BeamElasticity, BeamSection, end_forces};
-use crate::check::positive;
 use crate::{
     BondGeometry, BondKinematics, BondResponse, BondStatus, BondStiffness, CohesionError,
     CohesionModel,
@@ -69,8 +69,8 @@ impl BrittleBeamParameters {
     ) -> Result<Self, CohesionError> {
         Ok(Self {
             elasticity,
-            max_strain: positive(BrittleBeam::NAME, "max_strain", max_strain)?,
-            max_rotation: positive(BrittleBeam::NAME, "max_rotation", max_rotation)?,
+            max_strain: InvalidValue::positive(BrittleBeam::NAME, "max_strain", max_strain)?,
+            max_rotation: InvalidValue::positive(BrittleBeam::NAME, "max_rotation", max_rotation)?,
         })
     }
 
@@ -134,7 +134,7 @@ impl BrittleBeamParameters {
     /// assert!(BrittleBeamParameters::l_shape().with_strength_factor(f64::NAN).is_err());
     /// ```
     pub fn with_strength_factor(&self, factor: f64) -> Result<Self, CohesionError> {
-        let f = positive(BrittleBeam::NAME, "strength factor", factor)?;
+        let f = InvalidValue::positive(BrittleBeam::NAME, "strength factor", factor)?;
         Self::new(self.elasticity, self.max_strain * f, self.max_rotation * f)
     }
 }

@@ -1,9 +1,11 @@
 //! The beam with damage (paper Section 4.2).
 
+use dem_geom::InvalidValue;
 use serde::{Deserialize, Serialize};
 
 use crate::beam::{Beam, BeamDeformation, BeamElasticity, BeamSection, end_forces};
-use crate::check::{positive, power, require};
+use crate::check::power;
+
 use crate::{
     BondGeometry, BondKinematics, BondResponse, BondStatus, BondStiffness, CohesionError,
     CohesionModel, central_difference_stiffness,
@@ -67,8 +69,8 @@ impl DamageBeamParameters {
         damage_strain: f64,
         failure_strain: f64,
     ) -> Result<Self, CohesionError> {
-        let e0 = positive(DamageBeam::NAME, "damage_strain", damage_strain)?;
-        let em = require(
+        let e0 = InvalidValue::positive(DamageBeam::NAME, "damage_strain", damage_strain)?;
+        let em = InvalidValue::require(
             DamageBeam::NAME,
             "failure_strain",
             failure_strain,
@@ -141,7 +143,7 @@ impl DamageBeamParameters {
     /// assert!(DamageBeamParameters::glued_nuts().with_strength_factor(-1.0).is_err());
     /// ```
     pub fn with_strength_factor(&self, factor: f64) -> Result<Self, CohesionError> {
-        let f = positive(DamageBeam::NAME, "strength factor", factor)?;
+        let f = InvalidValue::positive(DamageBeam::NAME, "strength factor", factor)?;
         Self::new(
             self.elasticity,
             self.damage_strain * f,

@@ -1,9 +1,11 @@
 //! The softening interface (paper Section 4.3).
 
+use dem_geom::InvalidValue;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use crate::check::{invalid, positive, power, require};
+use crate::check::power;
+
 use crate::{
     BondGeometry, BondKinematics, BondResponse, BondStatus, BondStiffness, CohesionError,
     CohesionModel, central_difference_stiffness,
@@ -152,14 +154,14 @@ impl InterfaceParameters {
     pub fn new(spec: InterfaceSpec) -> Result<Self, CohesionError> {
         const M: &str = SofteningInterface::NAME;
         use std::f64::consts::FRAC_PI_2;
-        positive(M, "normal_stiffness", spec.normal_stiffness)?;
-        positive(M, "tangential_stiffness", spec.tangential_stiffness)?;
-        positive(M, "tensile_strength", spec.tensile_strength)?;
-        positive(M, "shear_strength", spec.shear_strength)?;
-        positive(M, "normal_fracture_energy", spec.normal_fracture_energy)?;
-        positive(M, "shear_fracture_energy", spec.shear_fracture_energy)?;
+        InvalidValue::positive(M, "normal_stiffness", spec.normal_stiffness)?;
+        InvalidValue::positive(M, "tangential_stiffness", spec.tangential_stiffness)?;
+        InvalidValue::positive(M, "tensile_strength", spec.tensile_strength)?;
+        InvalidValue::positive(M, "shear_strength", spec.shear_strength)?;
+        InvalidValue::positive(M, "normal_fracture_energy", spec.normal_fracture_energy)?;
+        InvalidValue::positive(M, "shear_fracture_energy", spec.shear_fracture_energy)?;
         let phi = spec.friction_angle;
-        require(
+        InvalidValue::require(
             M,
             "friction_angle",
             phi,
@@ -167,7 +169,7 @@ impl InterfaceParameters {
             "must lie in [0, π/2)",
         )?;
         let gam = spec.cutoff_angle;
-        require(
+        InvalidValue::require(
             M,
             "cutoff_angle",
             gam,
@@ -175,14 +177,14 @@ impl InterfaceParameters {
             "must be non-negative with cutoff_angle + friction_angle < π/2",
         )?;
         let psi = spec.dilatancy_angle;
-        require(
+        InvalidValue::require(
             M,
             "dilatancy_angle",
             psi,
             (0.0..=phi).contains(&psi),
             "must lie in [0, friction_angle]",
         )?;
-        require(
+        InvalidValue::require(
             M,
             "shear_strength",
             spec.shear_strength,
@@ -224,7 +226,7 @@ impl InterfaceParameters {
     /// assert!(InterfaceParameters::concrete_matrix().with_strength_factor(0.0).is_err());
     /// ```
     pub fn with_strength_factor(&self, factor: f64) -> Result<Self, CohesionError> {
-        let f = positive(SofteningInterface::NAME, "strength factor", factor)?;
+        let f = InvalidValue::positive(SofteningInterface::NAME, "strength factor", factor)?;
         Self::new(InterfaceSpec {
             tensile_strength: self.spec.tensile_strength * f,
             shear_strength: self.spec.shear_strength * f,
@@ -711,12 +713,7 @@ impl SofteningInterface {
         if (3..=MAX_INTERFACE_POINTS).contains(&points) {
             Ok(Self { points, ..self })
         } else {
-            Err(invalid(
-                Self::NAME,
-                "points",
-                points as f64,
-                "must be 3 to 8",
-            ))
+            Err(InvalidValue::new(Self::NAME, "points", points as f64, "must be 3 to 8").into())
         }
     }
 
@@ -813,28 +810,29 @@ impl InterfaceBond {
     ) -> Result<Self, CohesionError> {
         const M: &str = SofteningInterface::NAME;
         if !(3..=MAX_INTERFACE_POINTS).contains(&points) {
-            return Err(invalid(M, "points", points as f64, "must be 3 to 8"));
+            return Err(InvalidValue::new(M, "points", points as f64, "must be 3 to 8").into());
         }
-        let thickness = positive(M, "thickness", geometry.thickness)?;
+        let thickness = InvalidValue::positive(M, "thickness", geometry.thickness)?;
         for a in geometry.angles {
             if !a.is_finite() {
-                return Err(invalid(M, "angles", a, "must be finite"));
+                return Err(InvalidValue::new(M, "angles", a, "must be finite").into());
             }
         }
         let [ci, cj] = geometry.centres;
         if !(ci.is_finite() && cj.is_finite()) {
-            return Err(invalid(M, "centres", f64::NAN, "must be finite"));
+            return Err(InvalidValue::new(M, "centres", f64::NAN, "must be finite").into());
         }
         let [e0, e1] = geometry.edge;
         let along = e1 - e0;
         let height = along.length();
         if !(height.is_finite() && height > 0.0) {
-            return Err(invalid(
+            return Err(InvalidValue::new(
                 M,
                 "edge length",
                 height,
                 "the shared edge must have a positive, finite length",
-            ));
+            )
+            .into());
         }
         let t0 = along / height;
         let mut n0 = t0.perp();
@@ -845,12 +843,13 @@ impl InterfaceBond {
         let (di, dj) = ((m - ci).dot(n0), (cj - m).dot(n0));
         let sides = di > 0.0 && dj > 0.0;
         if !sides {
-            return Err(invalid(
+            return Err(InvalidValue::new(
                 M,
                 "edge",
                 di.min(dj),
                 "the centres must lie on opposite sides of the shared edge",
-            ));
+            )
+            .into());
         }
         let back = |a: f64, v: DVec2| DVec2::from_angle(-a).rotate(v);
         let [ai, aj] = geometry.angles;

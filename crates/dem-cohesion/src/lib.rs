@@ -145,6 +145,8 @@ pub use interface::{
 
 use glam::DVec2;
 
+pub use dem_geom::InvalidValue;
+
 /// The state of both particles of a bond at the current step.
 ///
 /// ```
@@ -425,25 +427,17 @@ pub fn central_difference_stiffness<M: CohesionModel + ?Sized>(
 /// ```
 /// use dem_cohesion::{BeamElasticity, CohesionError};
 /// let err = BeamElasticity::new(0.0, 1.0).unwrap_err();
-/// assert!(matches!(err, CohesionError::Invalid { name: "youngs_modulus", .. }));
+/// assert!(matches!(err, CohesionError::Invalid(e) if e.name == "youngs_modulus"));
 /// ```
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum CohesionError {
     /// The model makes no bonds (`NoCohesion`).
     #[error("this cohesion model makes no bonds")]
     NoBonds,
-    /// A parameter or a geometric quantity is out of range.
-    #[error("{model}: `{name}` = {value} is invalid: {reason}")]
-    Invalid {
-        /// The model.
-        model: &'static str,
-        /// The parameter or quantity.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// What it must satisfy.
-        reason: &'static str,
-    },
+    /// A parameter or a geometric quantity is out of range; the owner is the model.
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
 }
 
 /// No cohesion: the default. Its bond type is uninhabited, so no bond can be created and a

@@ -112,8 +112,8 @@ fn serialised_form_is_plain_and_is_checked_when_read() {
 /// The error's parameter name and value.
 fn named(e: CohesionError) -> (&'static str, f64) {
     match e {
-        CohesionError::Invalid { name, value, .. } => (name, value),
-        CohesionError::NoBonds => panic!("unexpected NoBonds"),
+        CohesionError::Invalid(e) => (e.name, e.value),
+        other => panic!("unexpected {other:?}"),
     }
 }
 

@@ -2,7 +2,7 @@
 
 use dem_geom::{Overlap, glam::DVec2};
 
-use crate::ParameterError;
+use crate::InvalidValue;
 
 /// The two sides of a contact: two particles, or a particle and a wall. Laws may use the
 /// indices to look up per-particle data of their own (e.g. a softer particle).
@@ -62,6 +62,119 @@ pub struct ContactInput<'a> {
     pub pair: ContactPair,
 }
 
+/// What one body brings to its contacts: its mass, its characteristic length and its
+/// out-of-plane thickness.
+///
+/// ```
+/// use dem_contact::BodyProperties;
+/// let nut = BodyProperties { mass: 0.0095, diameter: 0.0155, thickness: 0.005 };
+/// assert_eq!(nut.mass, 0.0095);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyProperties {
+    /// Mass M = ρ·A·t (kg in SI).
+    pub mass: f64,
+    /// Characteristic length d_c,i: the equal-area diameter (m in SI).
+    pub diameter: f64,
+    /// Out-of-plane thickness t (m in SI).
+    pub thickness: f64,
+}
+
+/// The properties of a pair that a contact law sees, formed from its two bodies' (the
+/// "physics" stage of YADE's geometry → physics → law sequence): the effective mass and
+/// the characteristic length of eq. 6 and the thickness of the contact.
+///
+/// [`ContactLaw::pair_properties`] forms them, by default with
+/// [`between`](Self::between) and [`against_wall`](Self::against_wall); a law may mix its
+/// pairs otherwise.
+///
+/// ```
+/// use dem_contact::{BodyProperties, PairProperties};
+/// let a = BodyProperties { mass: 2.0, diameter: 0.02, thickness: 1.0 };
+/// let b = BodyProperties { mass: 2.0, diameter: 0.02, thickness: 0.5 };
+/// let p = PairProperties::between(&a, &b);
+/// assert_eq!((p.effective_mass, p.characteristic_length, p.thickness), (1.0, 0.01, 0.5));
+/// assert_eq!(PairProperties::against_wall(&a).effective_mass, 2.0);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairProperties {
+    /// M_eff (kg in SI).
+    pub effective_mass: f64,
+    /// d_c (m in SI).
+    pub characteristic_length: f64,
+    /// Out-of-plane thickness of the contact (m in SI).
+    pub thickness: f64,
+}
+
+impl PairProperties {
+    /// Two particles (eq. 6): M_eff = MᵢMⱼ/(Mᵢ + Mⱼ), d_c = dᵢdⱼ/(dᵢ + dⱼ) (that is,
+    /// 1/d_c = 1/dᵢ + 1/dⱼ), and the thinner particle's thickness.
+    ///
+    /// ```
+    /// # use dem_contact::{BodyProperties, PairProperties};
+    /// let a = BodyProperties { mass: 1.0, diameter: 1.0, thickness: 1.0 };
+    /// let b = BodyProperties { mass: 3.0, diameter: 3.0, thickness: 1.0 };
+    /// assert_eq!(PairProperties::between(&a, &b).effective_mass, 0.75);
+    /// ```
+    #[inline]
+    pub fn between(i: &BodyProperties, j: &BodyProperties) -> Self {
+        Self {
+            effective_mass: i.mass * j.mass / (i.mass + j.mass),
+            characteristic_length: i.diameter * j.diameter / (i.diameter + j.diameter),
+            thickness: i.thickness.min(j.thickness),
+        }
+    }
+
+    /// A particle and a rigid wall: the wall is infinitely heavy and flat, so M_eff is the
+    /// particle's mass and d_c the particle's own diameter.
+    ///
+    /// ```
+    /// # use dem_contact::{BodyProperties, PairProperties};
+    /// let a = BodyProperties { mass: 1.0, diameter: 0.1, thickness: 0.2 };
+    /// let p = PairProperties::against_wall(&a);
+    /// assert_eq!((p.effective_mass, p.characteristic_length, p.thickness), (1.0, 0.1, 0.2));
+    /// ```
+    #[inline]
+    pub fn against_wall(i: &BodyProperties) -> Self {
+        Self {
+            effective_mass: i.mass,
+            characteristic_length: i.diameter,
+            thickness: i.thickness,
+        }
+    }
+}
+
+impl<'a> ContactInput<'a> {
+    /// The input of one contact from its geometry, kinematics and pair properties.
+    ///
+    /// ```
+    /// use dem_contact::{ContactInput, ContactPair, PairProperties};
+    /// use dem_geom::{Overlap, glam::DVec2};
+    /// let o = Overlap { area: 1e-6, normal: DVec2::X, ..Default::default() };
+    /// let props = PairProperties { effective_mass: 0.5, characteristic_length: 0.02, thickness: 1.0 };
+    /// let c = ContactInput::new(&o, DVec2::ZERO, props, 1e-6, ContactPair::Particles(0, 1));
+    /// assert_eq!(c.effective_mass, 0.5);
+    /// ```
+    #[inline]
+    pub fn new(
+        overlap: &'a Overlap,
+        relative_velocity: DVec2,
+        properties: PairProperties,
+        dt: f64,
+        pair: ContactPair,
+    ) -> Self {
+        Self {
+            overlap,
+            relative_velocity,
+            effective_mass: properties.effective_mass,
+            characteristic_length: properties.characteristic_length,
+            thickness: properties.thickness,
+            dt,
+            pair,
+        }
+    }
+}
+
 impl ContactInput<'_> {
     /// v_n = **v**·**n**: positive when the bodies separate.
     ///
@@ -96,18 +209,51 @@ impl ContactInput<'_> {
     }
 }
 
-/// The normal force of a contact, split into its parts. The force on the second body is
-/// `total·n`; the contact never pulls, so `total = max(0, elastic + viscous)`.
+/// The normal force of a contact. The force on the second body is `total·n`; a contact
+/// never pulls, so `total ≥ 0`.
+///
+/// A law with a spring and a dashpot builds it with
+/// [`spring_dashpot`](Self::spring_dashpot), which applies the no-tension clamp and books
+/// the dissipation of the part of the dashpot actually applied.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct NormalForce {
     /// The force applied, ≥ 0.
     pub total: f64,
-    /// The elastic part before clamping.
-    pub elastic: f64,
     /// Stored elastic energy (0 for a law without a potential).
     pub energy: f64,
     /// Power dissipated by damping, ≥ 0 (from the viscous part actually applied).
     pub damping_power: f64,
+}
+
+impl NormalForce {
+    /// A spring (force `elastic` ≥ 0, stored `energy`) in parallel with a dashpot (force
+    /// `viscous`, e.g. `−M_eff·γ_n·v_n`) at normal velocity `normal_velocity` (`v_n`,
+    /// positive when the bodies separate), clamped so that the contact never pulls:
+    /// `total = max(0, elastic + viscous)`. The dissipated power is that of the viscous
+    /// part actually applied, `−(total − elastic)·v_n`, so that a contact that lets go
+    /// while separating fast books no more than the spring gave back.
+    ///
+    /// ```
+    /// use dem_contact::NormalForce;
+    /// // Approaching at 0.1 m/s: spring 50 N, dashpot 10 N.
+    /// let f = NormalForce::spring_dashpot(50.0, 10.0, -0.1, 0.0);
+    /// assert_eq!(f.total, 60.0);
+    /// assert!((f.damping_power - 1.0).abs() < 1e-15);
+    /// // Separating at 10 m/s: the dashpot would pull 100 N; only 50 N are applied.
+    /// let f = NormalForce::spring_dashpot(50.0, -100.0, 10.0, 0.0);
+    /// assert_eq!(f.total, 0.0);
+    /// assert_eq!(f.damping_power, 500.0);
+    /// ```
+    #[inline]
+    pub fn spring_dashpot(elastic: f64, viscous: f64, normal_velocity: f64, energy: f64) -> Self {
+        let total = (elastic + viscous).max(0.0);
+        let applied_viscous = total - elastic;
+        Self {
+            total,
+            energy,
+            damping_power: -applied_viscous * normal_velocity,
+        }
+    }
 }
 
 /// The tangential force of a contact: the force on the second body is `force·t`.
@@ -121,12 +267,13 @@ pub struct TangentialForce {
     pub friction_power: f64,
 }
 
-/// What a [`ContactLaw`] returns for one contact and step.
+/// What a [`ContactLaw`] returns for one contact and step: the force and the energy
+/// terms the ledger books.
 ///
 /// The force on the second body is `normal·n + tangential·t`, applied at the contact point;
 /// the first body receives the opposite.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContactForce {
+pub struct ContactResponse {
     /// Normal force on the second body along **n**, ≥ 0.
     pub normal: f64,
     /// Tangential force on the second body along **t**.
@@ -149,7 +296,7 @@ pub struct ContactForce {
 ///     type State = ();
 ///     fn normal_force(&self, c: &ContactInput<'_>, _: &mut ()) -> NormalForce {
 ///         let f = self.k * c.overlap.area * c.thickness;
-///         NormalForce { total: f, elastic: f, ..Default::default() }
+///         NormalForce { total: f, ..Default::default() }
 ///     }
 /// }
 /// # let o = dem_geom::Overlap { area: 2.0, ..Default::default() };
@@ -163,7 +310,7 @@ pub trait NormalLaw: Send + Sync {
     /// The normal force for this step; may update the history.
     fn normal_force(&self, c: &ContactInput<'_>, state: &mut Self::State) -> NormalForce;
     /// Checks the parameters (called when a simulation is built).
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         Ok(())
     }
 }
@@ -199,7 +346,7 @@ pub trait TangentialLaw: Send + Sync {
         state: &mut Self::State,
     ) -> TangentialForce;
     /// Checks the parameters (called when a simulation is built).
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         Ok(())
     }
 }
@@ -213,10 +360,28 @@ pub trait ContactLaw: Send + Sync {
     /// Per-contact history, kept across steps and neighbour-list rebuilds.
     type State: Default + Clone + Send + Sync + std::fmt::Debug;
     /// The contact force for this step; may update the history.
-    fn force(&self, c: &ContactInput<'_>, state: &mut Self::State) -> ContactForce;
+    fn force(&self, c: &ContactInput<'_>, state: &mut Self::State) -> ContactResponse;
     /// Checks the parameters (called when a simulation is built).
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         Ok(())
+    }
+    /// The properties of a pair from its bodies' (`j` is `None` for a wall): by default
+    /// eq. 6, [`PairProperties::between`] and [`PairProperties::against_wall`]. Override it
+    /// for another mixing rule (e.g. a characteristic length of one's own).
+    ///
+    /// ```
+    /// use dem_contact::{BodyProperties, Composite, ContactLaw, FengOwen, Frictionless};
+    /// let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// let a = BodyProperties { mass: 1.0, diameter: 0.01, thickness: 1.0 };
+    /// assert_eq!(law.pair_properties(&a, Some(&a)).effective_mass, 0.5);
+    /// assert_eq!(law.pair_properties(&a, None).effective_mass, 1.0);
+    /// ```
+    #[inline]
+    fn pair_properties(&self, i: &BodyProperties, j: Option<&BodyProperties>) -> PairProperties {
+        match j {
+            Some(j) => PairProperties::between(i, j),
+            None => PairProperties::against_wall(i),
+        }
     }
 }
 
@@ -254,10 +419,10 @@ impl<N: NormalLaw, T: TangentialLaw> ContactLaw for Composite<N, T> {
     type State = (N::State, T::State);
 
     #[inline]
-    fn force(&self, c: &ContactInput<'_>, state: &mut Self::State) -> ContactForce {
+    fn force(&self, c: &ContactInput<'_>, state: &mut Self::State) -> ContactResponse {
         let n = self.normal.normal_force(c, &mut state.0);
         let t = self.tangential.tangential_force(c, n.total, &mut state.1);
-        ContactForce {
+        ContactResponse {
             normal: n.total,
             tangential: t.force,
             energy: n.energy + t.energy,
@@ -266,7 +431,7 @@ impl<N: NormalLaw, T: TangentialLaw> ContactLaw for Composite<N, T> {
         }
     }
 
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         self.normal.validate()?;
         self.tangential.validate()
     }

@@ -5,7 +5,7 @@
 //! ([`TillemansHerrmann`], eq. 5, or [`FengOwen`], eq. 7) and a tangential law
 //! ([`ViscousCoulomb`], eq. 8, [`CoulombSpring`], eq. 9, or [`Frictionless`]) composed into
 //! a [`ContactLaw`] by [`Composite`]. Laws see the overlap geometry of `dem-geom` and the
-//! kinematics of the pair through a [`ContactInput`] and return a [`ContactForce`]; the
+//! kinematics of the pair through a [`ContactInput`] and return a [`ContactResponse`]; the
 //! history a law keeps per contact (the tangential spring of eq. 9) is its associated
 //! `State`, zero-sized for memoryless laws.
 //!
@@ -61,7 +61,7 @@
 //!     fn normal_force(&self, c: &ContactInput<'_>, _: &mut ()) -> NormalForce {
 //!         let depth = c.overlap.area / c.overlap.contact_line_length.max(1e-12);
 //!         let f = self.k * depth * c.thickness;
-//!         NormalForce { total: f, elastic: f, energy: 0.5 * self.k * depth * depth, damping_power: 0.0 }
+//!         NormalForce { total: f, energy: 0.5 * self.k * depth * depth * c.thickness, damping_power: 0.0 }
 //!     }
 //! }
 //!
@@ -69,7 +69,6 @@
 //! # let _ = law;
 //! ```
 
-mod error;
 mod law;
 pub mod neighbour;
 mod normal;
@@ -78,10 +77,10 @@ pub mod plate;
 mod tangential;
 
 pub use dem_geom;
-pub use error::ParameterError;
+pub use dem_geom::InvalidValue;
 pub use law::{
-    Composite, ContactForce, ContactInput, ContactLaw, ContactPair, NormalForce, NormalLaw,
-    TangentialForce, TangentialLaw,
+    BodyProperties, Composite, ContactInput, ContactLaw, ContactPair, ContactResponse, NormalForce,
+    NormalLaw, PairProperties, TangentialForce, TangentialLaw,
 };
 pub use neighbour::{Levels, NeighbourError, NeighbourList};
 pub use normal::{FengOwen, TillemansHerrmann};

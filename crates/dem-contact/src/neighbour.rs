@@ -128,6 +128,11 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::InvalidValue;
+
+/// The owner named in the list's [`InvalidValue`]s.
+const OWNER: &str = "NeighbourList";
+
 /// Cells allowed per particle of a level (plus [`EXTRA_CELLS`]) before the cell size grows.
 ///
 /// A dense pack with cells of one particle diameter needs about one cell per particle; a
@@ -145,18 +150,10 @@ pub const MAX_LEVELS: usize = 32;
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 #[non_exhaustive]
 pub enum NeighbourError {
-    /// The skin is not a positive finite number.
-    #[error("skin must be positive and finite, got {value}")]
-    InvalidSkin {
-        /// The skin given.
-        value: f64,
-    },
-    /// A size-class ratio of [`Levels::Multi`] is not a finite number greater than 1.
-    #[error("level ratio must be finite and greater than 1, got {value}")]
-    InvalidLevelRatio {
-        /// The ratio given.
-        value: f64,
-    },
+    /// The skin is not a positive finite number (`skin`), or a size-class ratio of
+    /// [`Levels::Multi`] is not a finite number greater than 1 (`ratio`).
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
     /// The number of levels of [`Levels::Multi`] is not in `1..=MAX_LEVELS`.
     #[error("max_levels must be between 1 and {MAX_LEVELS}, got {value}")]
     InvalidMaxLevels {
@@ -390,14 +387,15 @@ impl NeighbourList {
     /// A list with one grid ([`Levels::Single`]) and the given skin.
     ///
     /// # Errors
-    /// [`NeighbourError::InvalidSkin`] unless `skin` is positive and finite.
+    /// [`NeighbourError::Invalid`] unless `skin` is positive and finite.
     ///
     /// # Example
     /// ```
     /// use dem_contact::neighbour::{NeighbourError, NeighbourList};
     ///
     /// assert_eq!(NeighbourList::new(0.05).unwrap().skin(), 0.05);
-    /// assert_eq!(NeighbourList::new(0.0).unwrap_err(), NeighbourError::InvalidSkin { value: 0.0 });
+    /// let err = NeighbourList::new(0.0).unwrap_err();
+    /// assert!(matches!(err, NeighbourError::Invalid(e) if e.name == "skin" && e.value == 0.0));
     /// ```
     pub fn new(skin: f64) -> Result<Self, NeighbourError> {
         Self::with_levels(skin, Levels::Single)
@@ -406,8 +404,8 @@ impl NeighbourList {
     /// A list with the given skin and splitting into size classes.
     ///
     /// # Errors
-    /// [`NeighbourError::InvalidSkin`] unless `skin` is positive and finite;
-    /// [`NeighbourError::InvalidLevelRatio`] unless the ratio of [`Levels::Multi`] is finite
+    /// [`NeighbourError::Invalid`] unless `skin` is positive and finite, or unless the
+    /// ratio of [`Levels::Multi`] is finite
     /// and `> 1`; [`NeighbourError::InvalidMaxLevels`] unless its `max_levels` is in
     /// `1..=`[`MAX_LEVELS`].
     ///
@@ -418,16 +416,18 @@ impl NeighbourList {
     /// let list = NeighbourList::with_levels(0.05, Levels::Multi { ratio: 2.0, max_levels: 6 });
     /// assert!(list.is_ok());
     /// let bad = NeighbourList::with_levels(0.05, Levels::Multi { ratio: 1.0, max_levels: 6 });
-    /// assert_eq!(bad.unwrap_err(), NeighbourError::InvalidLevelRatio { value: 1.0 });
+    /// assert!(matches!(bad.unwrap_err(), NeighbourError::Invalid(e) if e.name == "ratio"));
     /// ```
     pub fn with_levels(skin: f64, levels: Levels) -> Result<Self, NeighbourError> {
-        if !(skin.is_finite() && skin > 0.0) {
-            return Err(NeighbourError::InvalidSkin { value: skin });
-        }
+        InvalidValue::positive(OWNER, "skin", skin)?;
         if let Levels::Multi { ratio, max_levels } = levels {
-            if !(ratio.is_finite() && ratio > 1.0) {
-                return Err(NeighbourError::InvalidLevelRatio { value: ratio });
-            }
+            InvalidValue::require(
+                OWNER,
+                "ratio",
+                ratio,
+                ratio > 1.0,
+                "must be finite and greater than 1",
+            )?;
             if !(1..=MAX_LEVELS).contains(&max_levels) {
                 return Err(NeighbourError::InvalidMaxLevels { value: max_levels });
             }

@@ -4,21 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::validated_serde;
 
-use crate::{ContactInput, NormalForce, NormalLaw, ParameterError};
-
-/// Clamps the sum of the elastic and viscous parts at zero (a contact never pulls) and
-/// books the dissipation of the viscous part actually applied.
-#[inline]
-fn clamp(elastic: f64, viscous: f64, v_n: f64, energy: f64) -> NormalForce {
-    let total = (elastic + viscous).max(0.0);
-    let applied_viscous = total - elastic;
-    NormalForce {
-        total,
-        elastic,
-        energy,
-        damping_power: -applied_viscous * v_n,
-    }
-}
+use crate::{ContactInput, InvalidValue, NormalForce, NormalLaw};
 
 /// Tillemans–Herrmann normal law (eq. 5):
 /// `f_n = t·E_n·A₀/d_c − M_eff·γ_n·v_n`, clamped at zero.
@@ -66,10 +52,10 @@ impl TillemansHerrmann {
     /// assert!(TillemansHerrmann::new(1e9, 1e5).is_ok());
     /// assert!(TillemansHerrmann::new(1e9, f64::NAN).is_err());
     /// ```
-    pub fn new(stiffness: f64, damping: f64) -> Result<Self, ParameterError> {
+    pub fn new(stiffness: f64, damping: f64) -> Result<Self, InvalidValue> {
         Ok(Self {
-            stiffness: ParameterError::positive(Self::NAME, "stiffness", stiffness)?,
-            damping: ParameterError::non_negative(Self::NAME, "damping", damping)?,
+            stiffness: InvalidValue::positive(Self::NAME, "stiffness", stiffness)?,
+            damping: InvalidValue::non_negative(Self::NAME, "damping", damping)?,
         })
     }
 
@@ -102,10 +88,10 @@ impl NormalLaw for TillemansHerrmann {
         let v_n = c.normal_velocity();
         let elastic = c.thickness * self.stiffness * c.overlap.area / c.characteristic_length;
         let viscous = -c.effective_mass * self.damping * v_n;
-        clamp(elastic, viscous, v_n, 0.0)
+        NormalForce::spring_dashpot(elastic, viscous, v_n, 0.0)
     }
 
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         Self::new(self.stiffness, self.damping).map(|_| ())
     }
 }
@@ -150,10 +136,10 @@ impl FengOwen {
     /// assert!(FengOwen::new(1e10, 0.0).is_ok());
     /// assert_eq!(FengOwen::new(0.0, 0.0).unwrap_err().name, "stiffness");
     /// ```
-    pub fn new(stiffness: f64, damping: f64) -> Result<Self, ParameterError> {
+    pub fn new(stiffness: f64, damping: f64) -> Result<Self, InvalidValue> {
         Ok(Self {
-            stiffness: ParameterError::positive(Self::NAME, "stiffness", stiffness)?,
-            damping: ParameterError::non_negative(Self::NAME, "damping", damping)?,
+            stiffness: InvalidValue::positive(Self::NAME, "stiffness", stiffness)?,
+            damping: InvalidValue::non_negative(Self::NAME, "damping", damping)?,
         })
     }
 
@@ -188,10 +174,10 @@ impl NormalLaw for FengOwen {
         let k = c.thickness * self.stiffness;
         let elastic = k * a0 * c.overlap.contact_line_length;
         let viscous = -c.effective_mass * self.damping * v_n;
-        clamp(elastic, viscous, v_n, 0.5 * k * a0 * a0)
+        NormalForce::spring_dashpot(elastic, viscous, v_n, 0.5 * k * a0 * a0)
     }
 
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         Self::new(self.stiffness, self.damping).map(|_| ())
     }
 }

@@ -12,7 +12,7 @@ macro_rules! validated_serde {
         }
 
         impl TryFrom<$data> for $law {
-            type Error = $crate::ParameterError;
+            type Error = $crate::InvalidValue;
             fn try_from(d: $data) -> Result<Self, Self::Error> {
                 Self::new(d.$a, d.$b)
             }

@@ -151,7 +151,7 @@
 use dem_geom::{ConvexPolygon, glam::DVec2};
 use serde::{Deserialize, Serialize};
 
-use crate::ParameterError;
+use crate::InvalidValue;
 use crate::params::validated_serde;
 
 /// Plate friction of eq. 10: an elastic shear stress `τ_b = −E_b·u_b^el` at every point of
@@ -192,7 +192,7 @@ pub struct PlateForce {
     /// The elastic energy stored in the point springs after the step, `Σ w_q ½E_b|u_q|²`.
     pub energy: f64,
     /// The power dissipated by sliding in the step, `Σ w_q μ_b|σ_b|·|slip_q|/Δt` ≥ 0 (named
-    /// like [`ContactForce::friction_power`](crate::ContactForce::friction_power)).
+    /// like [`ContactResponse::friction_power`](crate::ContactResponse::friction_power)).
     pub friction_power: f64,
 }
 
@@ -242,11 +242,12 @@ pub struct PlateInput {
 ///                          pressure: 1.0, dt: 0.0 };
 /// let mut state = q.zero_state();
 /// assert_eq!(plate.force(&q, &input, &mut state).unwrap_err().to_string(),
-///     "plate input `dt` = 0 is invalid: must be positive and finite");
+///     "PlateInput: `dt` = 0 is invalid: must be positive and finite");
 /// assert_eq!(plate.force(&q, &PlateInput { dt: 1e-3, ..input }, &mut state[..3]),
 ///     Err(PlateInputError::StateLength { expected: 12, found: 3 }));
 /// ```
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlateInputError {
     /// The state slice is not as long as the quadrature.
     #[error("plate state has {found} displacement vectors, the quadrature has {expected} points")]
@@ -256,27 +257,11 @@ pub enum PlateInputError {
         /// The length of the state slice given.
         found: usize,
     },
-    /// A field of [`PlateInput`] is out of range.
-    #[error("plate input `{name}` = {value} is invalid: {reason}")]
-    Invalid {
-        /// The field's name (`rotation`, `velocity`, `angular_velocity`, `pressure`, `dt`).
-        name: &'static str,
-        /// The offending value (a component, or |rotation| for a rotation that is not a
-        /// unit vector).
-        value: f64,
-        /// What the value must satisfy.
-        reason: &'static str,
-    },
-}
-
-impl PlateInputError {
-    fn invalid(name: &'static str, value: f64, reason: &'static str) -> Self {
-        Self::Invalid {
-            name,
-            value,
-            reason,
-        }
-    }
+    /// A field of [`PlateInput`] is out of range: its name (`rotation`, `velocity`,
+    /// `angular_velocity`, `pressure`, `dt`) and the offending value (a component, or
+    /// |rotation| for a rotation that is not a unit vector).
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
 }
 
 /// How far |rotation| may be from 1 in [`PlateInput::rotation`].
@@ -284,40 +269,21 @@ const ROTATION_TOL: f64 = 1e-6;
 
 impl PlateInput {
     /// Checks every field; the first bad one is reported.
-    fn validate(&self) -> Result<(), PlateInputError> {
-        const FINITE: &str = "must be finite";
-        for (name, v) in [("rotation", self.rotation), ("velocity", self.velocity)] {
-            for c in [v.x, v.y] {
-                if !c.is_finite() {
-                    return Err(PlateInputError::invalid(name, c, FINITE));
-                }
-            }
-        }
+    fn validate(&self) -> Result<(), InvalidValue> {
+        const OWNER: &str = "PlateInput";
+        InvalidValue::finite_vector(OWNER, "rotation", self.rotation)?;
+        InvalidValue::finite_vector(OWNER, "velocity", self.velocity)?;
         let len = self.rotation.length();
-        if (len - 1.0).abs() > ROTATION_TOL {
-            return Err(PlateInputError::invalid(
-                "rotation",
-                len,
-                "must be a unit vector (cos φ, sin φ)",
-            ));
-        }
-        if !self.angular_velocity.is_finite() {
-            return Err(PlateInputError::invalid(
-                "angular_velocity",
-                self.angular_velocity,
-                FINITE,
-            ));
-        }
-        if !self.pressure.is_finite() {
-            return Err(PlateInputError::invalid("pressure", self.pressure, FINITE));
-        }
-        if !(self.dt.is_finite() && self.dt > 0.0) {
-            return Err(PlateInputError::invalid(
-                "dt",
-                self.dt,
-                "must be positive and finite",
-            ));
-        }
+        InvalidValue::require(
+            OWNER,
+            "rotation",
+            len,
+            (len - 1.0).abs() <= ROTATION_TOL,
+            "must be a unit vector (cos φ, sin φ)",
+        )?;
+        InvalidValue::finite(OWNER, "angular_velocity", self.angular_velocity)?;
+        InvalidValue::finite(OWNER, "pressure", self.pressure)?;
+        InvalidValue::positive(OWNER, "dt", self.dt)?;
         Ok(())
     }
 }
@@ -334,10 +300,10 @@ impl PlateFriction {
     /// assert_eq!(PlateFriction::new(0.0, 0.26).unwrap_err().name, "stiffness");
     /// assert_eq!(PlateFriction::new(8.4e8, f64::NAN).unwrap_err().name, "friction");
     /// ```
-    pub fn new(stiffness: f64, friction: f64) -> Result<Self, ParameterError> {
+    pub fn new(stiffness: f64, friction: f64) -> Result<Self, InvalidValue> {
         Ok(Self {
-            stiffness: ParameterError::positive(Self::NAME, "stiffness", stiffness)?,
-            friction: ParameterError::non_negative(Self::NAME, "friction", friction)?,
+            stiffness: InvalidValue::positive(Self::NAME, "stiffness", stiffness)?,
+            friction: InvalidValue::non_negative(Self::NAME, "friction", friction)?,
         })
     }
 
@@ -367,7 +333,7 @@ impl PlateFriction {
     /// # use dem_contact::plate::PlateFriction;
     /// assert!(PlateFriction::new(5.0, 0.1).unwrap().validate().is_ok());
     /// ```
-    pub fn validate(&self) -> Result<(), ParameterError> {
+    pub fn validate(&self) -> Result<(), InvalidValue> {
         Self::new(self.stiffness, self.friction).map(|_| ())
     }
 
@@ -386,11 +352,11 @@ impl PlateFriction {
         density: f64,
         gravity: f64,
         thickness: f64,
-    ) -> Result<f64, ParameterError> {
+    ) -> Result<f64, InvalidValue> {
         const NAME: &str = "PlateFriction::gravity_pressure";
-        let rho = ParameterError::positive(NAME, "density", density)?;
-        let g = ParameterError::non_negative(NAME, "gravity", gravity)?;
-        let t = ParameterError::positive(NAME, "thickness", thickness)?;
+        let rho = InvalidValue::positive(NAME, "density", density)?;
+        let g = InvalidValue::non_negative(NAME, "gravity", gravity)?;
+        let t = InvalidValue::positive(NAME, "thickness", thickness)?;
         Ok(rho * g * t)
     }
 
@@ -523,10 +489,10 @@ impl PlateQuadrature {
     /// assert_eq!(PlateQuadrature::refined(&tri, 0).unwrap(), PlateQuadrature::new(&tri));
     /// assert_eq!(PlateQuadrature::refined(&tri, 5).unwrap_err().name, "levels");
     /// ```
-    pub fn refined(polygon: &ConvexPolygon, levels: u32) -> Result<Self, ParameterError> {
+    pub fn refined(polygon: &ConvexPolygon, levels: u32) -> Result<Self, InvalidValue> {
         if levels > Self::MAX_LEVELS {
-            return Err(ParameterError {
-                law: "PlateQuadrature",
+            return Err(InvalidValue {
+                owner: "PlateQuadrature",
                 name: "levels",
                 value: f64::from(levels),
                 reason: "must be at most PlateQuadrature::MAX_LEVELS = 4",

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::validated_serde;
 
-use crate::{ContactInput, ParameterError, TangentialForce, TangentialLaw};
+use crate::{ContactInput, InvalidValue, TangentialForce, TangentialLaw};
 
 /// No tangential force at all.
 ///
@@ -66,10 +66,10 @@ impl ViscousCoulomb {
     /// # use dem_contact::ViscousCoulomb;
     /// assert_eq!(ViscousCoulomb::new(-0.1, 1.0).unwrap_err().name, "friction");
     /// ```
-    pub fn new(friction: f64, damping: f64) -> Result<Self, ParameterError> {
+    pub fn new(friction: f64, damping: f64) -> Result<Self, InvalidValue> {
         Ok(Self {
-            friction: ParameterError::non_negative(Self::NAME, "friction", friction)?,
-            damping: ParameterError::non_negative(Self::NAME, "damping", damping)?,
+            friction: InvalidValue::non_negative(Self::NAME, "friction", friction)?,
+            damping: InvalidValue::non_negative(Self::NAME, "damping", damping)?,
         })
     }
 
@@ -115,7 +115,7 @@ impl TangentialLaw for ViscousCoulomb {
         }
     }
 
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         Self::new(self.friction, self.damping).map(|_| ())
     }
 }
@@ -169,10 +169,10 @@ impl CoulombSpring {
     /// assert!(CoulombSpring::new(2.9e6, 0.29).is_ok());
     /// assert_eq!(CoulombSpring::new(2.9e6, -1.0).unwrap_err().name, "friction");
     /// ```
-    pub fn new(stiffness: f64, friction: f64) -> Result<Self, ParameterError> {
+    pub fn new(stiffness: f64, friction: f64) -> Result<Self, InvalidValue> {
         Ok(Self {
-            stiffness: ParameterError::positive(Self::NAME, "stiffness", stiffness)?,
-            friction: ParameterError::non_negative(Self::NAME, "friction", friction)?,
+            stiffness: InvalidValue::positive(Self::NAME, "stiffness", stiffness)?,
+            friction: InvalidValue::non_negative(Self::NAME, "friction", friction)?,
         })
     }
 
@@ -224,7 +224,7 @@ impl TangentialLaw for CoulombSpring {
         }
     }
 
-    fn validate(&self) -> Result<(), ParameterError> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         Self::new(self.stiffness, self.friction).map(|_| ())
     }
 }

@@ -10,7 +10,7 @@
 //! and the plate's angular frequency ω_b = √(E_b/(ρ·t)) = 5.0·10³ 1/s (period 1.25 ms,
 //! ω_b·Δt = 0.05: 125 steps per period).
 
-use dem_contact::ParameterError;
+use dem_contact::InvalidValue;
 use dem_contact::plate::{PlateForce, PlateFriction, PlateInput, PlateInputError, PlateQuadrature};
 use dem_geom::{ConvexPolygon, Pose, glam::DVec2};
 
@@ -615,8 +615,8 @@ fn bad_parameters_are_named() {
         (8.4e8, -0.1, "friction"),
         (8.4e8, f64::NAN, "friction"),
     ] {
-        let err: ParameterError = PlateFriction::new(e, mu).unwrap_err();
-        assert_eq!(err.law, "PlateFriction");
+        let err: InvalidValue = PlateFriction::new(e, mu).unwrap_err();
+        assert_eq!(err.owner, "PlateFriction");
         assert_eq!(err.name, name);
         assert!(err.to_string().contains(&format!("`{name}`")), "{err}");
     }
@@ -718,7 +718,7 @@ fn bad_input_is_rejected_and_leaves_the_state_alone() {
     ];
     for (input, name) in cases {
         match law.force(&q, &input, &mut state) {
-            Err(PlateInputError::Invalid { name: n, .. }) => assert_eq!(n, name),
+            Err(PlateInputError::Invalid(e)) => assert_eq!(e.name, name),
             other => panic!("{name}: {other:?}"),
         }
         assert_eq!(state, saved);

@@ -3,7 +3,7 @@
 
 use dem_contact::{
     Composite, ContactInput, ContactLaw, ContactPair, CoulombSpring, FengOwen, Frictionless,
-    NormalLaw, ParameterError, TangentialLaw, TillemansHerrmann, ViscousCoulomb,
+    InvalidValue, NormalLaw, TangentialLaw, TillemansHerrmann, ViscousCoulomb,
 };
 use dem_geom::{Overlap, glam::DVec2};
 
@@ -36,7 +36,8 @@ fn tillemans_herrmann_is_eq_5() {
     let v = -0.1 * o.normal;
     let f = law.normal_force(&input(&o, v), &mut ());
     // t·E·A₀/d_c = 0.5·1e8·2e-6/0.02 = 5000; M_eff·γ·|v_n| = 0.25·400·0.1 = 10.
-    assert!((f.elastic - 5000.0).abs() < 1e-9);
+    let at_rest = law.normal_force(&input(&o, DVec2::ZERO), &mut ());
+    assert!((at_rest.total - 5000.0).abs() < 1e-9);
     assert!((f.total - 5010.0).abs() < 1e-9);
     // Dissipated power: viscous force 10 N times the approach speed 0.1 m/s.
     assert!((f.damping_power - 1.0).abs() < 1e-12);
@@ -72,9 +73,11 @@ fn normal_force_never_pulls() {
         let o = overlap(1e-8, 1e-3);
         let f = law.force(&input(&o, 10.0 * o.normal));
         assert_eq!(f.total, 0.0);
-        assert!(f.elastic > 0.0);
+        // The spring alone, at rest.
+        let elastic = law.force(&input(&o, DVec2::ZERO)).total;
+        assert!(elastic > 0.0);
         // The applied viscous part is −elastic, against a separation of 10 m/s.
-        assert!((f.damping_power - f.elastic * 10.0).abs() < 1e-9 * f.elastic);
+        assert!((f.damping_power - elastic * 10.0).abs() < 1e-9 * elastic);
     }
 }
 
@@ -167,7 +170,7 @@ fn composite_adds_the_parts() {
 
 #[test]
 fn bad_parameters_name_themselves() {
-    let cases: [(Result<(), ParameterError>, &str, f64); 7] = [
+    let cases: [(Result<(), InvalidValue>, &str, f64); 7] = [
         (
             TillemansHerrmann::new(0.0, 1.0).map(|_| ()),
             "stiffness",

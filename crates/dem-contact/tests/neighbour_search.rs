@@ -283,7 +283,7 @@ fn bad_input_gives_typed_errors() {
     for value in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let err = NeighbourList::new(value).unwrap_err();
         assert!(
-            matches!(err, NeighbourError::InvalidSkin { value: v } if v.to_bits() == value.to_bits()),
+            matches!(err, NeighbourError::Invalid(e) if e.name == "skin" && e.value.to_bits() == value.to_bits()),
             "{err:?}"
         );
     }
@@ -297,7 +297,7 @@ fn bad_input_gives_typed_errors() {
         )
         .unwrap_err();
         assert!(
-            matches!(err, NeighbourError::InvalidLevelRatio { value } if value.to_bits() == ratio.to_bits())
+            matches!(err, NeighbourError::Invalid(e) if e.name == "ratio" && e.value.to_bits() == ratio.to_bits())
         );
     }
     for max_levels in [0, MAX_LEVELS + 1] {

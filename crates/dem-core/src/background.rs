@@ -2,12 +2,12 @@
 //! specimen lies on a plate, as the steel nuts of Section 6.1 lie on a table.
 
 use dem_contact::{PlateForce, PlateFriction, PlateInput, PlateQuadrature};
-use dem_geom::glam::DVec2;
+use dem_geom::{InvalidValue, glam::DVec2};
 use dem_integrate::Dof;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::{DemError, Particle};
+use crate::Particle;
 
 /// The pressure σ_b between the particles and the background plate.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -52,6 +52,23 @@ pub struct BackgroundPlate {
     pub pressure: PlatePressure,
 }
 
+impl BackgroundPlate {
+    /// Checks the friction law and the pressure.
+    pub(crate) fn validate(&self) -> Result<(), InvalidValue> {
+        const OWNER: &str = "BackgroundPlate";
+        self.friction.validate()?;
+        match self.pressure {
+            PlatePressure::Weight { gravity } => {
+                InvalidValue::non_negative(OWNER, "plate gravity", gravity)?;
+            }
+            PlatePressure::Uniform(p) => {
+                InvalidValue::non_negative(OWNER, "plate pressure", p)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The per-particle data of the background plate, in contiguous arrays (empty when the
 /// scene has none).
 #[derive(Clone, Debug, Default)]
@@ -66,26 +83,11 @@ pub(crate) struct PlateContacts {
 }
 
 impl PlateContacts {
-    pub fn new(plate: Option<BackgroundPlate>, particles: &[Particle]) -> Result<Self, DemError> {
+    /// The plate contacts of `particles` on `plate` (checked by the builder).
+    pub fn new(plate: Option<BackgroundPlate>, particles: &[Particle]) -> Self {
         let Some(plate) = plate else {
-            return Ok(Self::default());
+            return Self::default();
         };
-        plate.friction.validate()?;
-        let pressure_ok = |name, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(DemError::InvalidParameter {
-                    name,
-                    value: v,
-                    reason: "must be non-negative and finite",
-                })
-            }
-        };
-        match plate.pressure {
-            PlatePressure::Weight { gravity } => pressure_ok("plate gravity", gravity)?,
-            PlatePressure::Uniform(p) => pressure_ok("plate pressure", p)?,
-        }
         let quadrature: Vec<PlateQuadrature> = particles
             .iter()
             .map(|p| PlateQuadrature::new(&p.shape))
@@ -102,14 +104,14 @@ impl PlateContacts {
                 PlatePressure::Uniform(s) => s,
             })
             .collect();
-        Ok(Self {
+        Self {
             plate: Some(plate),
             state: vec![DVec2::ZERO; stride * particles.len()],
             stride,
             pressure,
             results: vec![PlateForce::default(); particles.len()],
             quadrature,
-        })
+        }
     }
 
     /// Computes every particle's plate force for the step (in parallel, one result per

@@ -2,7 +2,7 @@
 //! porous specimens of the paper's Fig. 18 are made this way, then cut flat on top).
 
 use dem_contact::ContactLaw;
-use dem_geom::{Wall, glam::DVec2};
+use dem_geom::{InvalidValue, Wall, glam::DVec2};
 use dem_integrate::GearPc5;
 
 use crate::{DemError, Particle, Simulation, SimulationView};
@@ -98,34 +98,26 @@ impl Deposition {
         particles: Vec<Particle>,
         law: C,
     ) -> Result<Deposited, DemError> {
-        let bad = |name, value: f64, reason| {
-            Err(DemError::InvalidParameter {
-                name,
-                value,
-                reason,
-            })
-        };
-        if !(self.left.is_finite() && self.right.is_finite() && self.right > self.left) {
-            return bad("right", self.right, "must be finite and right of `left`");
-        }
-        if !(self.gravity.is_finite() && self.gravity > 0.0) {
-            return bad("gravity", self.gravity, "must be positive and finite");
-        }
-        if !(self.max_time.is_finite() && self.max_time > 0.0) {
-            return bad("max_time", self.max_time, "must be positive and finite");
-        }
-        if !(self.rest_fraction.is_finite() && self.rest_fraction > 0.0) {
-            return bad(
-                "rest_fraction",
-                self.rest_fraction,
-                "must be positive and finite",
-            );
-        }
+        const OWNER: &str = "Deposition";
+        InvalidValue::finite(OWNER, "left", self.left)?;
+        InvalidValue::require(
+            OWNER,
+            "right",
+            self.right,
+            self.right > self.left,
+            "must be finite and right of `left`",
+        )?;
+        InvalidValue::positive(OWNER, "gravity", self.gravity)?;
+        InvalidValue::positive(OWNER, "max_time", self.max_time)?;
+        InvalidValue::positive(OWNER, "rest_fraction", self.rest_fraction)?;
         if self.check_every == 0 {
-            return bad("check_every", 0.0, "must be at least 1");
+            return Err(InvalidValue::new(OWNER, "check_every", 0.0, "must be at least 1").into());
         }
         if particles.is_empty() {
-            return Err(DemError::NoParticles);
+            return Err(DemError::Missing {
+                what: "particles",
+                hint: "give the deposition at least one particle",
+            });
         }
         let n = particles.len() as f64;
         let mean_mass = particles.iter().map(Particle::mass).sum::<f64>() / n;

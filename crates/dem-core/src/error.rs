@@ -1,42 +1,48 @@
-//! Errors of building and running a simulation.
+//! The one error type of building and running a simulation.
 
-use dem_contact::{NeighbourError, ParameterError};
+use dem_cohesion::CohesionError;
+use dem_contact::{NeighbourError, PlateInputError};
+use dem_geom::{InvalidValue, PolygonError, WallError};
+use dem_homog::HomogError;
+use dem_mesh::MeshError;
 
-/// Everything that can go wrong when a simulation is built or stepped. Each variant names
-/// the offending parameter or particle and its value.
+/// Everything that can go wrong when a scene is made, built, stepped or observed. Each
+/// variant names the offending parameter, particle or bond and its value.
+///
+/// The errors of the layers below (geometry, laws, cohesion, specimens, homogenization)
+/// convert into it with `?`, so a program that builds a specimen, bonds it, runs it and
+/// homogenizes it returns `Result<_, DemError>` throughout; so does an observer that writes
+/// files ([`DemError::Io`]).
 ///
 /// ```
 /// use dem_core::prelude::*;
 /// let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
-/// let err = Simulation::builder(law).dt(-1.0).build().unwrap_err();
-/// assert!(matches!(err, DemError::InvalidParameter { name: "dt", .. }));
+/// let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1000.0);
+/// let err = Simulation::builder(law).particle(p).dt(-1.0).build().unwrap_err();
+/// assert!(matches!(err, DemError::Invalid(e) if e.name == "dt"));
+///
+/// // The errors of the other crates convert with `?`.
+/// fn hexagon() -> Result<ConvexPolygon, DemError> {
+///     Ok(ConvexPolygon::regular(6, -1.0)?)
+/// }
+/// assert!(matches!(hexagon(), Err(DemError::Polygon(_))));
 /// ```
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum DemError {
-    /// A simulation parameter is out of range.
-    #[error("parameter `{name}` = {value} is invalid: {reason}")]
-    InvalidParameter {
-        /// Its name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must satisfy.
-        reason: &'static str,
-    },
+    /// A parameter of the scene, a law or a model is out of range.
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
     /// A property of one particle is out of range.
-    #[error("particle {index}: `{name}` = {value} is invalid: {reason}")]
+    #[error("particle {index}: `{}` = {} is invalid: {}", .source.name, .source.value, .source.reason)]
     InvalidParticle {
         /// The particle's index.
         index: usize,
-        /// The property.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must satisfy.
-        reason: &'static str,
+        /// The property, its value and what it must satisfy.
+        source: InvalidValue,
     },
-    /// A bond refers to a particle that does not exist, or joins a particle to itself.
+    /// A bond refers to a particle that does not exist, joins a particle to itself or is
+    /// given twice.
     #[error("bond {index} joins particles {i} and {j}: {reason}")]
     InvalidBond {
         /// The bond's index.
@@ -48,15 +54,35 @@ pub enum DemError {
         /// What is wrong.
         reason: &'static str,
     },
-    /// The scene has no particles.
-    #[error("the simulation has no particles")]
-    NoParticles,
-    /// A contact law parameter is invalid.
-    #[error(transparent)]
-    Contact(#[from] ParameterError),
-    /// The neighbour search rejected its input.
+    /// Something the scene needs was not given.
+    #[error("the scene has no {what}: {hint}")]
+    Missing {
+        /// What is missing.
+        what: &'static str,
+        /// How to give it.
+        hint: &'static str,
+    },
+    /// The neighbour search rejected its input (e.g. non-finite centres).
     #[error(transparent)]
     Neighbour(#[from] NeighbourError),
+    /// The input of the background plate's friction was refused.
+    #[error(transparent)]
+    PlateInput(#[from] PlateInputError),
+    /// A bond could not be made, or a cohesion parameter is out of range.
+    #[error(transparent)]
+    Cohesion(#[from] CohesionError),
+    /// A particle shape was refused.
+    #[error(transparent)]
+    Polygon(#[from] PolygonError),
+    /// A wall was refused.
+    #[error(transparent)]
+    Wall(#[from] WallError),
+    /// A specimen could not be built.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// The homogenization refused its input.
+    #[error(transparent)]
+    Homog(#[from] HomogError),
     /// The state became non-finite: the time step is too large for the stiffness, or the
     /// setup lets particles fly apart.
     #[error(
@@ -73,4 +99,24 @@ pub enum DemError {
         /// Which value.
         quantity: &'static str,
     },
+    /// Reading or writing a file failed (an observer writing output, an example's
+    /// pictures).
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+    /// An observer failed with an error of its own.
+    #[error("observer failed: {0}")]
+    Observer(Box<dyn std::error::Error + Send + Sync>),
+}
+
+impl DemError {
+    /// Wraps an observer's own error, for an observer whose failure is not a `DemError`.
+    ///
+    /// ```
+    /// use dem_core::DemError;
+    /// let e = DemError::observer("disk full");
+    /// assert_eq!(e.to_string(), "observer failed: disk full");
+    /// ```
+    pub fn observer(error: impl Into<Box<dyn std::error::Error + Send + Sync>>) -> Self {
+        Self::Observer(error.into())
+    }
 }

@@ -48,18 +48,26 @@
 //! [`Integrator`](integrate::Integrator); observe a run with an [`Observer`]. See each
 //! crate's docs for a dozen-line example.
 
+mod access;
 mod background;
+mod bodies;
+mod bonds;
 mod builder;
+mod clock;
 mod cohesive;
+mod contacts;
 mod deposition;
 mod energy;
 mod error;
+mod forces;
 mod homogenize;
+mod loading;
 mod observer;
 mod particle;
-mod plates;
+mod scene;
 mod sim;
 mod view;
+mod walls;
 
 pub use dem_cohesion as cohesion;
 pub use dem_contact as contact;
@@ -75,11 +83,11 @@ pub use deposition::{Deposited, Deposition};
 pub use energy::EnergyLedger;
 pub use error::DemError;
 pub use homogenize::snapshot;
-pub use observer::{Every, Observer};
+pub use observer::{Every, Flow, Observer, Outcome};
 pub use particle::{Motion, Particle};
-pub use plates::{Servo, ServoTarget, WallMotion};
 pub use sim::Simulation;
 pub use view::{BondEvent, BondInfo, ContactInfo, SimulationView};
+pub use walls::{Servo, ServoTarget, WallMotion};
 
 /// The names most programs need.
 ///
@@ -97,7 +105,7 @@ pub mod prelude {
     pub use crate::geom::{ConvexPolygon, Pose, Wall};
     pub use crate::integrate::{GearPc5, Integrator, VelocityVerlet};
     pub use crate::{
-        BackgroundPlate, DemError, EnergyLedger, Every, Motion, Observer, Particle, PlatePressure,
-        Servo, ServoTarget, Simulation, SimulationView, WallMotion,
+        BackgroundPlate, DemError, EnergyLedger, Every, Flow, Motion, Observer, Particle,
+        PlatePressure, Servo, ServoTarget, Simulation, SimulationView, WallMotion,
     };
 }

@@ -1,7 +1,7 @@
 //! Particles as given to the simulation builder.
 
 use dem_geom::{
-    ConvexPolygon, Pose,
+    ConvexPolygon, InvalidValue, Pose,
     glam::{DVec2, DVec3},
 };
 use serde::{Deserialize, Serialize};
@@ -82,6 +82,21 @@ impl Motion {
     }
 }
 
+impl Motion {
+    /// Checks that the prescribed velocities are finite.
+    pub(crate) fn validate(&self) -> Result<(), InvalidValue> {
+        let (_, prescribed) = self.constraint();
+        for (name, v) in [
+            ("prescribed velocity.x", prescribed.x),
+            ("prescribed velocity.y", prescribed.y),
+            ("prescribed angular_velocity", prescribed.z),
+        ] {
+            InvalidValue::finite("Motion", name, v)?;
+        }
+        Ok(())
+    }
+}
+
 /// Zeroes the components of `a` that `mask` prescribes.
 #[inline]
 pub(crate) fn free_part(a: DVec3, mask: u8) -> DVec3 {
@@ -115,13 +130,13 @@ pub struct Particle {
     pub shape: ConvexPolygon,
     /// Position of the centroid and rotation.
     pub pose: Pose,
-    /// Velocity of the centroid.
+    /// Velocity of the centroid (m/s in SI).
     pub velocity: DVec2,
     /// Angular velocity (rad/s, counter-clockwise).
     pub angular_velocity: f64,
-    /// Density ρ.
+    /// Density ρ (kg/m³ in SI), > 0.
     pub density: f64,
-    /// Out-of-plane thickness t.
+    /// Out-of-plane thickness t (m in SI), > 0; the particle is a slab of this thickness.
     pub thickness: f64,
     /// How it moves.
     pub motion: Motion,

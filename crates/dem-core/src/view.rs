@@ -93,13 +93,13 @@ pub struct ContactInfo {
 
 impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationView for Simulation<C, B, I> {
     fn time(&self) -> f64 {
-        self.time
+        self.clock.time
     }
     fn step_count(&self) -> u64 {
-        self.steps
+        self.clock.steps
     }
     fn dt(&self) -> f64 {
-        self.dt
+        self.clock.dt
     }
     fn particle_count(&self) -> usize {
         self.dofs.len()
@@ -134,44 +134,38 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationView for Simulati
         self.forces[i]
     }
     fn energy(&self) -> &EnergyLedger {
-        &self.energy
+        &self.energy.ledger
     }
     fn contacts(&self) -> Vec<ContactInfo> {
         let pp = self
-            .pair_results
-            .iter()
-            .zip(&self.pairs)
-            .filter(|(r, _)| r.active)
-            .map(|(r, &[i, j])| ContactInfo {
+            .particle_contacts
+            .active()
+            .map(|([i, j], r)| ContactInfo {
                 pair: ContactPair::Particles(i, j),
                 point: r.point,
                 normal: r.normal,
                 overlap_area: r.area,
                 force: r.force_on_j,
             });
-        let pw = self
-            .wall_results
-            .iter()
-            .zip(&self.wall_pairs)
-            .filter(|(r, _)| r.active)
-            .map(|(r, &[i, w])| ContactInfo {
-                pair: ContactPair::Wall {
-                    particle: i,
-                    wall: w,
-                },
-                point: r.point,
-                normal: r.normal,
-                overlap_area: r.area,
-                force: r.force_on_j,
-            });
+        let pw = self.wall_contacts.active().map(|([i, w], r)| ContactInfo {
+            pair: ContactPair::Wall {
+                particle: i,
+                wall: w,
+            },
+            point: r.point,
+            normal: r.normal,
+            overlap_area: r.area,
+            force: r.force_on_j,
+        });
         pp.chain(pw).collect()
     }
 
     fn bonds(&self) -> Vec<BondInfo> {
-        self.bond_pairs
+        self.bonds
+            .pairs()
             .iter()
-            .zip(&self.bond_results)
-            .zip(&self.bond_status)
+            .zip(self.bonds.responses())
+            .zip(self.bonds.status())
             .map(|((&pair, r), &status)| BondInfo {
                 pair,
                 force: r.force_on_j,
@@ -182,6 +176,6 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationView for Simulati
             .collect()
     }
     fn bond_events(&self) -> &[BondEvent] {
-        &self.bond_events
+        self.bonds.events()
     }
 }

@@ -177,7 +177,7 @@ fn bad_plate_parameters_are_refused() {
         ),
     ] {
         match build(m) {
-            Err(DemError::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            Err(DemError::Invalid(e)) => assert_eq!(e.name, name),
             other => panic!("{name}: expected an error, got {:?}", other.map(|_| ())),
         }
     }

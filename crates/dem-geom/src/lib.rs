@@ -53,6 +53,7 @@
 //! ```
 
 pub mod aabb;
+pub mod invalid;
 pub mod overlap;
 pub mod polygon;
 pub mod pose;
@@ -60,6 +61,7 @@ pub mod wall;
 
 pub use aabb::Aabb;
 pub use glam;
+pub use invalid::InvalidValue;
 pub use overlap::{
     Crossing, EdgeOrigin, Overlap, OverlapCache, OverlapPolygon, overlap, overlap_polygon,
     overlap_relative, overlap_relative_cached,

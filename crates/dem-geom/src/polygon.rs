@@ -3,7 +3,10 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use crate::{Aabb, Pose};
+use crate::{Aabb, InvalidValue, Pose};
+
+/// The owner named in the [`InvalidValue`]s of the convenience constructors.
+const OWNER: &str = "ConvexPolygon";
 
 /// The largest number of vertices a [`ConvexPolygon`] may have (after collinear points are
 /// removed). The overlap routines keep their work arrays on the stack, sized from this.
@@ -19,6 +22,7 @@ const COLLINEAR_TOL: f64 = 1e-10;
 
 /// What is wrong with the vertices given to [`ConvexPolygon::new`].
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PolygonError {
     /// Fewer than three vertices (counted after duplicate and collinear points are removed).
     #[error("a polygon needs at least 3 distinct, non-collinear vertices; got {count}")]
@@ -59,15 +63,8 @@ pub enum PolygonError {
         index: usize,
     },
     /// A parameter of a convenience constructor is out of range.
-    #[error("invalid polygon parameter `{name}` = {value}: {reason}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must satisfy.
-        reason: &'static str,
-    },
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
 }
 
 /// A strictly convex polygon, stored with its vertices counter-clockwise about its centroid.
@@ -288,13 +285,7 @@ impl ConvexPolygon {
     /// assert!(ConvexPolygon::regular(2, 1.0).is_err());
     /// ```
     pub fn regular(sides: usize, circumradius: f64) -> Result<Self, PolygonError> {
-        if !(circumradius.is_finite() && circumradius > 0.0) {
-            return Err(PolygonError::InvalidParameter {
-                name: "circumradius",
-                value: circumradius,
-                reason: "must be positive and finite",
-            });
-        }
+        InvalidValue::positive(OWNER, "circumradius", circumradius)?;
         if sides < 3 {
             return Err(PolygonError::TooFewVertices { count: sides });
         }
@@ -316,15 +307,8 @@ impl ConvexPolygon {
     /// assert!(ConvexPolygon::rectangle(-1.0, 1.0).is_err());
     /// ```
     pub fn rectangle(width: f64, height: f64) -> Result<Self, PolygonError> {
-        for (name, value) in [("width", width), ("height", height)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(PolygonError::InvalidParameter {
-                    name,
-                    value,
-                    reason: "must be positive and finite",
-                });
-            }
-        }
+        InvalidValue::positive(OWNER, "width", width)?;
+        InvalidValue::positive(OWNER, "height", height)?;
         let (hw, hh) = (0.5 * width, 0.5 * height);
         Self::new(&[
             DVec2::new(-hw, -hh),
@@ -342,13 +326,7 @@ impl ConvexPolygon {
     /// assert!((r.area() - 0.5).abs() < 1e-15);
     /// ```
     pub fn scaled(&self, factor: f64) -> Result<Self, PolygonError> {
-        if !(factor.is_finite() && factor > 0.0) {
-            return Err(PolygonError::InvalidParameter {
-                name: "factor",
-                value: factor,
-                reason: "must be positive and finite",
-            });
-        }
+        InvalidValue::positive(OWNER, "factor", factor)?;
         let v: Vec<DVec2> = self.vertices.iter().map(|v| *v * factor).collect();
         Self::new(&v)
     }

@@ -8,6 +8,7 @@ use crate::{ConvexPolygon, EdgeOrigin, MAX_VERTICES, Overlap, Pose};
 
 /// What is wrong with the data given to a [`Wall`] constructor.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum WallError {
     /// A point or direction has a NaN or infinite coordinate.
     #[error("wall `{name}` is not finite: ({x}, {y})")]

@@ -1,6 +1,7 @@
 //! What can go wrong: [`HomogError`] for bad input (the whole pass fails), [`RveIssue`]
 //! for one RVE whose values cannot be formed (the pass goes on, that record says why).
 
+use dem_geom::InvalidValue;
 use serde::{Deserialize, Serialize};
 
 use crate::FitOrder;
@@ -12,17 +13,17 @@ use crate::FitOrder;
 /// ```
 /// use dem_homog::{HomogError, RveOptions};
 /// let err = RveOptions::new(0.5).unwrap_err();
-/// assert_eq!(err, HomogError::InvalidRveSize { value: 0.5 });
+/// assert!(matches!(err, HomogError::Invalid(e) if e.name == "size" && e.value == 0.5));
 /// assert!(err.to_string().contains("0.5"));
 /// ```
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum HomogError {
-    /// The RVE size N (diameter in mean particle diameters) is not a finite number ≥ 1.
-    #[error("the RVE size N must be a finite number >= 1 (mean particle diameters); got {value}")]
-    InvalidRveSize {
-        /// The value given.
-        value: f64,
-    },
+    /// A number is out of range: the RVE size N (`RveOptions`: `size`, the diameter in mean
+    /// particle diameters, a finite number ≥ 1) or the snapshot's out-of-plane thickness
+    /// (`Snapshot`: `thickness`, finite and > 0).
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
     /// The snapshot has no particles.
     #[error("the snapshot has no particles")]
     EmptySnapshot,
@@ -88,12 +89,6 @@ pub enum HomogError {
         /// The field that is not finite.
         field: &'static str,
     },
-    /// The out-of-plane thickness is not finite and positive.
-    #[error("the snapshot thickness must be finite and > 0; got {value}")]
-    InvalidThickness {
-        /// The value given.
-        value: f64,
-    },
     /// The specimen outline has fewer than three vertices.
     #[error("a specimen outline needs at least 3 vertices; got {count}")]
     OutlineTooFewVertices {
@@ -128,6 +123,7 @@ pub enum HomogError {
 /// assert!(issue.to_string().contains("10"));
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[non_exhaustive]
 pub enum RveIssue {
     /// The base particle itself interacts with particles outside its RVE: the RVE is too
     /// small (N close to 1) to have a boundary around its centre.

@@ -148,6 +148,7 @@ mod rve;
 mod snapshot;
 
 pub use average::{Averages, Field, RveRecord};
+pub use dem_geom::InvalidValue;
 pub use error::{HomogError, RveIssue};
 pub use glam;
 pub use gradient::{FitOrder, GradientFit};

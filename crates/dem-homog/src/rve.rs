@@ -1,5 +1,6 @@
 //! Representative volume elements RVE_N around base particles (Section 5.2, Fig. 10).
 
+use dem_geom::InvalidValue;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -65,9 +66,13 @@ impl RveOptions {
     /// assert_eq!(RveOptions::new(f64::NAN).unwrap_err().to_string().contains("NaN"), true);
     /// ```
     pub fn new(size: f64) -> Result<Self, HomogError> {
-        if !(size.is_finite() && size >= 1.0) {
-            return Err(HomogError::InvalidRveSize { value: size });
-        }
+        InvalidValue::require(
+            "RveOptions",
+            "size",
+            size,
+            size >= 1.0,
+            "must be a finite number >= 1 (mean particle diameters)",
+        )?;
         Ok(Self {
             size,
             ..Self::default()

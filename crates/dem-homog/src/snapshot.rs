@@ -1,5 +1,6 @@
 //! The plain-data state a homogenization pass reads: [`Snapshot`].
 
+use dem_geom::InvalidValue;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -286,11 +287,7 @@ impl Snapshot {
         if n == 0 {
             return Err(HomogError::EmptySnapshot);
         }
-        if !(self.thickness.is_finite() && self.thickness > 0.0) {
-            return Err(HomogError::InvalidThickness {
-                value: self.thickness,
-            });
-        }
+        InvalidValue::positive("Snapshot", "thickness", self.thickness)?;
         let nf = |list, entry, field| HomogError::NonFinite { list, entry, field };
         for (i, p) in self.particles.iter().enumerate() {
             let checks = [

@@ -2,7 +2,7 @@
 
 use dem_homog::glam::DVec2;
 use dem_homog::{
-    BondForce, ContactForce, ExternalForce, HomogError, RveOptions, RveSet, Snapshot,
+    BondForce, ContactForce, ExternalForce, HomogError, InvalidValue, RveOptions, RveSet, Snapshot,
     SpecimenOutline,
 };
 
@@ -20,9 +20,9 @@ fn rve_size_below_one_or_not_finite() {
     for bad in [0.999, 0.0, -3.0, f64::NAN, f64::INFINITY] {
         let err = RveOptions::new(bad).unwrap_err();
         assert!(
-            matches!(err, HomogError::InvalidRveSize { value } if value.to_bits() == bad.to_bits())
+            matches!(err, HomogError::Invalid(e) if e.name == "size" && e.value.to_bits() == bad.to_bits())
         );
-        assert!(err.to_string().contains("RVE size N"));
+        assert!(err.to_string().starts_with("RveOptions: `size` = "));
     }
     assert!(RveOptions::new(1.0).is_ok());
 }
@@ -189,7 +189,12 @@ fn bad_numbers() {
     s.thickness = 0.0;
     assert_eq!(
         rves.evaluate(&s),
-        Err(HomogError::InvalidThickness { value: 0.0 })
+        Err(HomogError::Invalid(InvalidValue::new(
+            "Snapshot",
+            "thickness",
+            0.0,
+            InvalidValue::POSITIVE
+        )))
     );
 }
 

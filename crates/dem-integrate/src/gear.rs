@@ -355,12 +355,6 @@ impl Integrator for GearPc5 {
         state.c += (60.0 * alpha[5] / (h * h * h)) * da;
     }
 
-    /// 5 for both α₀ (3/20 reaches 6 in q for position-only forces).
-    #[inline]
-    fn order(&self) -> u32 {
-        5
-    }
-
     #[inline]
     fn name(&self) -> &'static str {
         "GearPc5"

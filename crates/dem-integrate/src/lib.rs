@@ -41,11 +41,9 @@
 //! limits change: see [`GearPc5`], section "Stability".
 //!
 //! ```
-//! use dem_integrate::{Dof, GearPc5, Integrator, VelocityVerlet};
+//! use dem_integrate::Dof;
 //! use glam::DVec3;
 //!
-//! assert_eq!(GearPc5::new().order(), 5);
-//! assert_eq!(VelocityVerlet.order(), 2);
 //! let dof = Dof::new(DVec3::new(0.0, 1.0, 0.0), DVec3::ZERO);
 //! assert_eq!(dof.q.y, 1.0);
 //! ```
@@ -139,9 +137,6 @@
 //!     }
 //!     fn correct(&self, _dof: &mut Dof, state: &mut DVec3, accel: DVec3, _dt: f64) {
 //!         *state = accel;
-//!     }
-//!     fn order(&self) -> u32 {
-//!         1
 //!     }
 //! }
 //!
@@ -316,9 +311,6 @@ pub trait Integrator: Send + Sync + Clone + std::fmt::Debug {
     /// `accel` = M⁻¹(f + f̂) computed at the predicted state. `dt` must be the
     /// one passed to the preceding [`predict`](Integrator::predict).
     fn correct(&self, dof: &mut Dof, state: &mut Self::State, accel: DVec3, dt: f64);
-
-    /// Global order of accuracy of the method (for docs and tests).
-    fn order(&self) -> u32;
 
     /// A short human-readable name of the method, for logs and snapshots.
     /// The default is the type's name without its module path.

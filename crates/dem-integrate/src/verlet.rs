@@ -119,12 +119,6 @@ impl Integrator for VelocityVerlet {
         state.a = accel;
     }
 
-    /// 2.
-    #[inline]
-    fn order(&self) -> u32 {
-        2
-    }
-
     #[inline]
     fn name(&self) -> &'static str {
         "VelocityVerlet"

@@ -1,6 +1,6 @@
 //! The error type of the crate.
 
-use dem_geom::PolygonError;
+use dem_geom::{InvalidValue, PolygonError};
 
 /// What went wrong while building a specimen.
 ///
@@ -10,22 +10,16 @@ use dem_geom::PolygonError;
 /// ```
 /// use dem_mesh::{MeshError, RandomLattice};
 /// let err = RandomLattice::new(-1.0, 0.5, 7).unwrap_err();
-/// assert!(matches!(err, MeshError::InvalidParameter { name: "spacing", .. }));
+/// assert!(matches!(err, MeshError::Invalid(e) if e.name == "spacing"));
 /// assert!(err.to_string().contains("spacing"));
 /// ```
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum MeshError {
-    /// A real-valued parameter is out of range (or not finite).
-    #[error("invalid parameter `{name}` = {value}: {reason}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must satisfy.
-        reason: &'static str,
-    },
+    /// A real-valued parameter is out of range (or not finite); the owner is the
+    /// generator it belongs to.
+    #[error(transparent)]
+    Invalid(#[from] InvalidValue),
     /// A count is out of range.
     #[error("invalid count `{name}` = {value}: {reason}")]
     InvalidCount {
@@ -112,32 +106,6 @@ pub enum MeshError {
         /// What is wrong.
         reason: &'static str,
     },
-}
-
-/// Checks that `value` is finite and strictly positive.
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, MeshError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(MeshError::InvalidParameter {
-            name,
-            value,
-            reason: "must be positive and finite",
-        })
-    }
-}
-
-/// Checks that `value` is finite and not negative.
-pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, MeshError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(MeshError::InvalidParameter {
-            name,
-            value,
-            reason: "must be finite and not negative",
-        })
-    }
 }
 
 /// Checks that both coordinates of `p` are finite.

@@ -4,9 +4,13 @@ use dem_geom::ConvexPolygon;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{MeshError, non_negative, positive};
+use crate::error::MeshError;
 use crate::outline::Outline;
 use crate::specimen::{Cell, Specimen};
+use dem_geom::InvalidValue;
+
+/// The owner named in this module's [`InvalidValue`]s.
+const OWNER: &str = "HexagonPacking";
 
 /// Across-flats size of an M8 hexagon nut (ISO 4032 / DIN 934): 13 mm, the nut assumed for
 /// the steel-nut specimens.
@@ -180,8 +184,8 @@ impl HexagonPacking {
     /// assert!(HexagonPacking::new(2, 3, 0.01, -0.001).validate().is_err());
     /// ```
     pub fn validate(&self) -> Result<(), MeshError> {
-        positive("across_flats", self.across_flats)?;
-        non_negative("gap", self.gap)?;
+        InvalidValue::positive(OWNER, "across_flats", self.across_flats)?;
+        InvalidValue::non_negative(OWNER, "gap", self.gap)?;
         if self.lines == 0 {
             return Err(MeshError::InvalidCount {
                 name: "lines",

@@ -9,12 +9,16 @@ use serde::{Deserialize, Serialize};
 use voronoice::{BoundingBox, ClipBehavior, Point, VoronoiBuilder};
 
 use crate::adjacency::shared_length;
-use crate::error::{MeshError, positive};
+use crate::error::MeshError;
 use crate::geom::{
     HalfPlane, bounds, clip, clip_all, convex_contains, convex_hull, dedup, signed_area,
 };
 use crate::outline::{LocalOutline, Outline, ReflexCorner};
 use crate::specimen::{Cell, Specimen};
+use dem_geom::InvalidValue;
+
+/// The owner named in this module's [`InvalidValue`]s.
+const OWNER: &str = "RandomLattice";
 
 /// The largest grid (columns × rows) a [`RandomLattice`] builds.
 ///
@@ -236,23 +240,25 @@ impl RandomLattice {
     /// ```
     /// use dem_mesh::{MeshError, RandomLattice};
     /// let l = RandomLattice { spacing: 0.01, jitter: -0.1, seed: 0, sliver_fraction: 0.01 };
-    /// assert!(matches!(l.validate(), Err(MeshError::InvalidParameter { name: "jitter", .. })));
+    /// assert!(matches!(l.validate(), Err(MeshError::Invalid(e)) if e.name == "jitter"));
     /// ```
     pub fn validate(&self) -> Result<(), MeshError> {
-        positive("spacing", self.spacing)?;
+        InvalidValue::positive(OWNER, "spacing", self.spacing)?;
         if !(0.0..=1.0).contains(&self.jitter) {
-            return Err(MeshError::InvalidParameter {
-                name: "jitter",
-                value: self.jitter,
-                reason: "must lie in [0, 1]",
-            });
+            return Err(MeshError::from(InvalidValue::new(
+                OWNER,
+                "jitter",
+                self.jitter,
+                "must lie in [0, 1]",
+            )));
         }
         if !(0.0..1.0).contains(&self.sliver_fraction) {
-            return Err(MeshError::InvalidParameter {
-                name: "sliver_fraction",
-                value: self.sliver_fraction,
-                reason: "must lie in [0, 1)",
-            });
+            return Err(MeshError::from(InvalidValue::new(
+                OWNER,
+                "sliver_fraction",
+                self.sliver_fraction,
+                "must lie in [0, 1)",
+            )));
         }
         Ok(())
     }

@@ -7,9 +7,13 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{MeshError, non_negative, positive};
+use crate::error::MeshError;
 use crate::outline::Outline;
 use crate::specimen::Specimen;
+use dem_geom::InvalidValue;
+
+/// The owner named in this module's [`InvalidValue`]s.
+const OWNER: &str = "AggregatePlacement";
 
 /// The most aggregates one placement may ask for.
 ///
@@ -18,7 +22,7 @@ use crate::specimen::Specimen;
 /// let o = Outline::rectangle(DVec2::ZERO, DVec2::ONE).unwrap();
 /// let sand = Grading::Uniform { min_diameter: 1e-4, max_diameter: 2e-4 };
 /// let err = AggregatePlacement::new(sand, 0.5, 1).unwrap().place(&o).unwrap_err();
-/// assert!(matches!(err, MeshError::InvalidParameter { name: "diameter", .. }));
+/// assert!(matches!(err, MeshError::Invalid(e) if e.name == "diameter"));
 /// ```
 pub const MAX_AGGREGATES: usize = 1_000_000;
 
@@ -199,13 +203,14 @@ impl AggregatePlacement {
             && self.target_fraction > 0.0
             && self.target_fraction < 1.0)
         {
-            return Err(MeshError::InvalidParameter {
-                name: "target_fraction",
-                value: self.target_fraction,
-                reason: "must lie in (0, 1)",
-            });
+            return Err(MeshError::from(InvalidValue::new(
+                OWNER,
+                "target_fraction",
+                self.target_fraction,
+                "must lie in (0, 1)",
+            )));
         }
-        non_negative("min_gap", self.min_gap)?;
+        InvalidValue::non_negative(OWNER, "min_gap", self.min_gap)?;
         if self.max_attempts == 0 {
             return Err(MeshError::InvalidCount {
                 name: "max_attempts",
@@ -224,30 +229,32 @@ impl AggregatePlacement {
                 }
                 let mut sum = 0.0;
                 for c in classes {
-                    positive("diameter", c.diameter)?;
-                    non_negative("fraction", c.fraction)?;
+                    InvalidValue::positive(OWNER, "diameter", c.diameter)?;
+                    InvalidValue::non_negative(OWNER, "fraction", c.fraction)?;
                     sum += c.fraction;
                 }
                 if !(sum > 0.0 && sum.is_finite()) {
-                    return Err(MeshError::InvalidParameter {
-                        name: "fraction",
-                        value: sum,
-                        reason: "the shares must sum to a positive, finite value",
-                    });
+                    return Err(MeshError::from(InvalidValue::new(
+                        OWNER,
+                        "fraction",
+                        sum,
+                        "the shares must sum to a positive, finite value",
+                    )));
                 }
             }
             Grading::Uniform {
                 min_diameter,
                 max_diameter,
             } => {
-                positive("min_diameter", *min_diameter)?;
-                positive("max_diameter", *max_diameter)?;
+                InvalidValue::positive(OWNER, "min_diameter", *min_diameter)?;
+                InvalidValue::positive(OWNER, "max_diameter", *max_diameter)?;
                 if max_diameter < min_diameter {
-                    return Err(MeshError::InvalidParameter {
-                        name: "max_diameter",
-                        value: *max_diameter,
-                        reason: "must not be smaller than `min_diameter`",
-                    });
+                    return Err(MeshError::from(InvalidValue::new(
+                        OWNER,
+                        "max_diameter",
+                        *max_diameter,
+                        "must not be smaller than `min_diameter`",
+                    )));
                 }
             }
         }
@@ -256,10 +263,13 @@ impl AggregatePlacement {
 
     /// The diameters to place, largest first.
     fn diameters(&self, target_area: f64, rng: &mut ChaCha8Rng) -> Result<Vec<f64>, MeshError> {
-        let too_many = |d: f64| MeshError::InvalidParameter {
-            name: "diameter",
-            value: d,
-            reason: "asks for more than MAX_AGGREGATES aggregates",
+        let too_many = |d: f64| {
+            MeshError::from(InvalidValue::new(
+                OWNER,
+                "diameter",
+                d,
+                "asks for more than MAX_AGGREGATES aggregates",
+            ))
         };
         let circle = |d: f64| std::f64::consts::FRAC_PI_4 * d * d;
         let mut out = Vec::new();
@@ -461,7 +471,7 @@ impl PhaseMap {
     pub fn new(specimen: &Specimen, aggregates: &[Aggregate]) -> Result<Self, MeshError> {
         for a in aggregates {
             crate::error::finite_point("centre", a.centre)?;
-            positive("diameter", a.diameter)?;
+            InvalidValue::positive("Aggregate", "diameter", a.diameter)?;
         }
         let dmax = aggregates.iter().map(|a| a.diameter).fold(0.0, f64::max);
         let cell = if dmax > 0.0 { dmax } else { 1.0 };

@@ -6,12 +6,16 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{MeshError, non_negative};
+use crate::error::MeshError;
 use crate::geom::{convex_contains, sin_cos};
 
 /// Angles drawn per particle before a contained particle is left unrotated.
 const MAX_ANGLE_DRAWS: usize = 32;
 use crate::specimen::{Cell, Specimen};
+use dem_geom::InvalidValue;
+
+/// The owner named in this module's [`InvalidValue`]s.
+const OWNER: &str = "Porosity";
 
 /// The random shrinking and rotation that turns a dense lattice into the loose particles
 /// of a porous packing.
@@ -145,23 +149,25 @@ impl Porosity {
     /// ```
     pub fn validate(&self) -> Result<(), MeshError> {
         if !(self.min_scale.is_finite() && self.min_scale > 0.0 && self.min_scale <= 1.0) {
-            return Err(MeshError::InvalidParameter {
-                name: "min_scale",
-                value: self.min_scale,
-                reason: "must lie in (0, 1]",
-            });
+            return Err(MeshError::from(InvalidValue::new(
+                OWNER,
+                "min_scale",
+                self.min_scale,
+                "must lie in (0, 1]",
+            )));
         }
         if !(self.max_scale.is_finite()
             && self.max_scale >= self.min_scale
             && self.max_scale <= 1.0)
         {
-            return Err(MeshError::InvalidParameter {
-                name: "max_scale",
-                value: self.max_scale,
-                reason: "must lie in [min_scale, 1]",
-            });
+            return Err(MeshError::from(InvalidValue::new(
+                OWNER,
+                "max_scale",
+                self.max_scale,
+                "must lie in [min_scale, 1]",
+            )));
         }
-        non_negative("max_rotation", self.max_rotation)?;
+        InvalidValue::non_negative(OWNER, "max_rotation", self.max_rotation)?;
         Ok(())
     }
 }

@@ -7,8 +7,12 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::adjacency::{SharedEdge, shared_edges};
-use crate::error::{MeshError, positive};
+use crate::error::MeshError;
 use crate::outline::{Outline, Side};
+use dem_geom::InvalidValue;
+
+/// The owner named in this module's [`InvalidValue`]s.
+const OWNER: &str = "Specimen";
 
 /// The tolerance, relative to the specimen's length scale, within which a particle counts as
 /// touching a side of the outline's bounding box for the built-in groups.
@@ -213,7 +217,7 @@ struct SpecimenData {
 impl TryFrom<SpecimenData> for Specimen {
     type Error = MeshError;
     fn try_from(d: SpecimenData) -> Result<Self, MeshError> {
-        positive("length_scale", d.length_scale)?;
+        InvalidValue::positive(OWNER, "length_scale", d.length_scale)?;
         let n = d.cells.len();
         for (index, e) in d.adjacency.iter().enumerate() {
             if !(e.pair[0] < e.pair[1] && (e.pair[1] as usize) < n) {
@@ -291,8 +295,8 @@ impl Specimen {
         length_scale: f64,
         max_gap: f64,
     ) -> Result<Self, MeshError> {
-        positive("length_scale", length_scale)?;
-        crate::error::non_negative("max_gap", max_gap)?;
+        InvalidValue::positive(OWNER, "length_scale", length_scale)?;
+        InvalidValue::non_negative(OWNER, "max_gap", max_gap)?;
         if cells.len() > u32::MAX as usize {
             return Err(MeshError::InvalidCount {
                 name: "cells",

@@ -243,7 +243,7 @@ fn bad_parameters_are_typed_errors() {
             sliver_fraction: 0.05,
         };
         match l.build(&o) {
-            Err(MeshError::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            Err(MeshError::Invalid(e)) => assert_eq!(e.name, name),
             other => panic!("{other:?}"),
         }
     }

@@ -1,9 +1,8 @@
-//! Moving walls (plates): prescribed velocity or a force held by a servo controller.
+//! The walls of a scene and how they move: fixed, with a prescribed velocity, or held at a
+//! force or pressure by a servo controller (the platens of a compression test).
 
-use dem_geom::{Wall, glam::DVec2};
+use dem_geom::{InvalidValue, Wall, glam::DVec2};
 use serde::{Deserialize, Serialize};
-
-use crate::DemError;
 
 /// How a wall moves. Walls translate only (they do not rotate).
 ///
@@ -83,92 +82,62 @@ pub enum ServoTarget {
     },
 }
 
-fn check(name: &'static str, value: f64, ok: bool, reason: &'static str) -> Result<(), DemError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(DemError::InvalidParameter {
-            name,
-            value,
-            reason,
-        })
-    }
-}
-
 impl WallMotion {
     /// Checks the parameters of a wall's motion in a scene of `walls` walls; `index` is the
     /// wall itself.
-    pub(crate) fn validate(&self, index: usize, walls: usize) -> Result<(), DemError> {
+    pub(crate) fn validate(&self, index: usize, walls: usize) -> Result<(), InvalidValue> {
+        const OWNER: &str = "WallMotion";
         match *self {
-            WallMotion::Fixed => Ok(()),
-            WallMotion::Velocity(v) => check(
-                "wall velocity",
-                if v.x.is_finite() { v.y } else { v.x },
-                v.is_finite(),
-                "must be finite",
-            ),
+            WallMotion::Fixed => {}
+            WallMotion::Velocity(v) => {
+                InvalidValue::finite_vector(OWNER, "wall velocity", v)?;
+            }
             WallMotion::Servo(s) => {
-                let pos = |v: f64| v.is_finite() && v > 0.0;
-                check(
-                    "servo gain",
-                    s.gain,
-                    pos(s.gain),
-                    "must be positive and finite",
-                )?;
-                check(
-                    "servo max_speed",
-                    s.max_speed,
-                    pos(s.max_speed),
-                    "must be positive and finite",
-                )?;
-                check(
-                    "servo integral_time",
-                    s.integral_time,
-                    s.integral_time > 0.0,
-                    "must be positive (infinite for no integral action)",
-                )?;
+                InvalidValue::positive(OWNER, "servo gain", s.gain)?;
+                InvalidValue::positive(OWNER, "servo max_speed", s.max_speed)?;
+                // Infinite is allowed: no integral action (NaN is refused).
+                if s.integral_time.is_nan() || s.integral_time <= 0.0 {
+                    return Err(InvalidValue::new(
+                        OWNER,
+                        "servo integral_time",
+                        s.integral_time,
+                        "must be positive (infinite for no integral action)",
+                    ));
+                }
                 match s.target {
-                    ServoTarget::Force(f) => check(
-                        "servo target force",
-                        f,
-                        f.is_finite() && f >= 0.0,
-                        "must be non-negative and finite",
-                    ),
+                    ServoTarget::Force(f) => {
+                        InvalidValue::non_negative(OWNER, "servo target force", f)?;
+                    }
                     ServoTarget::Pressure {
                         pressure,
                         between,
                         thickness,
                     } => {
-                        check(
-                            "servo pressure",
-                            pressure,
-                            pressure.is_finite() && pressure >= 0.0,
-                            "must be non-negative and finite",
-                        )?;
-                        check(
-                            "servo thickness",
-                            thickness,
-                            pos(thickness),
-                            "must be positive and finite",
-                        )?;
+                        InvalidValue::non_negative(OWNER, "servo pressure", pressure)?;
+                        InvalidValue::positive(OWNER, "servo thickness", thickness)?;
                         for b in between {
-                            check(
-                                "servo wall index",
-                                b as f64,
-                                b < walls && b != index,
-                                "must name another wall of the scene",
-                            )?;
+                            if b >= walls || b == index {
+                                return Err(InvalidValue::new(
+                                    OWNER,
+                                    "servo wall index",
+                                    b as f64,
+                                    "must name another wall of the scene",
+                                ));
+                            }
                         }
-                        check(
-                            "servo wall index",
-                            between[1] as f64,
-                            between[0] != between[1],
-                            "the two walls must differ",
-                        )
+                        if between[0] == between[1] {
+                            return Err(InvalidValue::new(
+                                OWNER,
+                                "servo wall index",
+                                between[1] as f64,
+                                "the two walls must differ",
+                            ));
+                        }
                     }
                 }
             }
         }
+        Ok(())
     }
 }
 
@@ -187,7 +156,7 @@ fn anchor(w: &Wall) -> (DVec2, DVec2) {
 
 /// The walls of a simulation and their motion.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct Plates {
+pub(crate) struct Walls {
     initial: Vec<Wall>,
     /// Geometry at the current step.
     pub current: Vec<Wall>,
@@ -202,7 +171,7 @@ pub(crate) struct Plates {
     listed_at: Vec<DVec2>,
 }
 
-impl Plates {
+impl Walls {
     pub fn new(walls: Vec<Wall>, motion: Vec<WallMotion>) -> Self {
         let n = walls.len();
         Self {
@@ -276,6 +245,24 @@ impl Plates {
             .zip(&self.listed_at)
             .map(|(d, l)| (*d - *l).length())
             .fold(0.0, f64::max)
+    }
+
+    /// Pushes, in order, every pair `[particle, wall]` where the particle's bounding
+    /// circle (centre `centres[i]`, radius `radii[i]`) grown by `skin` reaches the wall.
+    pub fn list_candidates(
+        &self,
+        centres: &[DVec2],
+        radii: &[f64],
+        skin: f64,
+        out: &mut Vec<[u32; 2]>,
+    ) {
+        for (i, c) in centres.iter().enumerate() {
+            for (w, wall) in self.current.iter().enumerate() {
+                if wall.may_touch(*c, radii[i] + skin) {
+                    out.push([i as u32, w as u32]);
+                }
+            }
+        }
     }
 
     pub fn mark_listed(&mut self) {

@@ -1,0 +1,167 @@
+//! The bonds of a simulation: pairs, the model's data, responses, status and events.
+
+use dem_cohesion::{BondKinematics, BondResponse, BondStatus, CohesionModel};
+use rayon::prelude::*;
+
+use crate::bodies::Placement;
+use crate::view::BondEvent;
+use dem_integrate::Dof;
+
+/// The intact bonds, sorted by pair (`i < j`), with the cohesion model's data for each, the
+/// response and status of the last step, what changed in the last step, and how many have
+/// broken since the start.
+#[derive(Debug)]
+pub(crate) struct BondSet<B: CohesionModel> {
+    pairs: Vec<[u32; 2]>,
+    data: Vec<B::Bond>,
+    responses: Vec<BondResponse>,
+    /// Status of each bond after the last step (to report changes).
+    status: Vec<BondStatus>,
+    /// What happened to bonds during the last step.
+    events: Vec<BondEvent>,
+    broken: u64,
+}
+
+// By hand: a derive would ask `B: Clone` of the model, which the set does not hold.
+impl<B: CohesionModel> Clone for BondSet<B> {
+    fn clone(&self) -> Self {
+        Self {
+            pairs: self.pairs.clone(),
+            data: self.data.clone(),
+            responses: self.responses.clone(),
+            status: self.status.clone(),
+            events: self.events.clone(),
+            broken: self.broken,
+        }
+    }
+}
+
+impl<B: CohesionModel> BondSet<B> {
+    /// The bonds `(pair, data)`, sorted by pair and checked by the builder.
+    pub fn new(bonds: Vec<([u32; 2], B::Bond)>) -> Self {
+        let (pairs, data): (Vec<_>, Vec<_>) = bonds.into_iter().unzip();
+        let n = pairs.len();
+        Self {
+            pairs,
+            data,
+            responses: vec![BondResponse::default(); n],
+            status: vec![BondStatus::Intact; n],
+            events: Vec::new(),
+            broken: 0,
+        }
+    }
+
+    /// The bonded pairs, sorted.
+    pub fn pairs(&self) -> &[[u32; 2]] {
+        &self.pairs
+    }
+
+    /// The model's data of each bond.
+    pub fn data(&self) -> &[B::Bond] {
+        &self.data
+    }
+
+    /// The responses of the last step.
+    pub fn responses(&self) -> &[BondResponse] {
+        &self.responses
+    }
+
+    /// The statuses after the last step.
+    pub fn status(&self) -> &[BondStatus] {
+        &self.status
+    }
+
+    /// What changed during the last step.
+    pub fn events(&self) -> &[BondEvent] {
+        &self.events
+    }
+
+    /// Bonds broken since the start.
+    pub fn broken(&self) -> u64 {
+        self.broken
+    }
+
+    /// Number of intact bonds.
+    pub fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// Every bond's response for the step, in parallel in chunks of at least `min_len`
+    /// bonds, one response per bond.
+    pub fn compute(
+        &mut self,
+        model: &B,
+        placement: &Placement,
+        dofs: &[Dof],
+        dt: f64,
+        min_len: usize,
+    ) {
+        let centres = &placement.centres;
+        self.responses
+            .par_iter_mut()
+            .zip(self.data.par_iter_mut())
+            .zip(self.pairs.par_iter())
+            .with_min_len(min_len)
+            .for_each(|((res, bond), &[i, j])| {
+                let (i, j) = (i as usize, j as usize);
+                let k = BondKinematics {
+                    position: [centres[i], centres[j]],
+                    angle: [dofs[i].q.z, dofs[j].q.z],
+                    velocity: [dofs[i].v.truncate(), dofs[j].v.truncate()],
+                    angular_velocity: [dofs[i].v.z, dofs[j].v.z],
+                    dt,
+                };
+                *res = model.bond_force(bond, &k);
+            });
+    }
+
+    /// Records what changed in the bonds at step `step` and removes the broken ones
+    /// (keeping the order, so the list stays sorted). Returns the energy the broken bonds
+    /// still held, `None` when none broke.
+    pub fn update(&mut self, step: u64) -> Option<f64> {
+        self.events.clear();
+        if self.pairs.is_empty() {
+            return None;
+        }
+        let mut released = 0.0;
+        let mut any_broken = false;
+        for (k, r) in self.responses.iter().enumerate() {
+            let old = self.status[k];
+            if r.status != old {
+                self.events.push(BondEvent {
+                    step,
+                    pair: self.pairs[k],
+                    status: r.status,
+                });
+                self.status[k] = r.status;
+            }
+            if r.status == BondStatus::Broken {
+                released += r.energy;
+                any_broken = true;
+            }
+        }
+        if !any_broken {
+            return None;
+        }
+        let before = self.pairs.len();
+        // Allocates, but only in a step where a bond breaks.
+        let keep: Vec<bool> = self
+            .responses
+            .iter()
+            .map(|r| r.status != BondStatus::Broken)
+            .collect();
+        retain_flagged(&mut self.pairs, &keep);
+        retain_flagged(&mut self.data, &keep);
+        retain_flagged(&mut self.responses, &keep);
+        retain_flagged(&mut self.status, &keep);
+        self.broken += (before - self.pairs.len()) as u64;
+        Some(released)
+    }
+}
+
+/// Keeps the items of `v` whose flag in `keep` (same length) is set, in order.
+fn retain_flagged<T>(v: &mut Vec<T>, keep: &[bool]) {
+    debug_assert_eq!(v.len(), keep.len());
+    let mut flags = keep.iter();
+    v.retain(|_| *flags.next().expect("same length"));
+}

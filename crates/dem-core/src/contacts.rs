@@ -1,0 +1,173 @@
+//! A set of candidate contacts: pairs, their histories and their last results.
+
+use dem_geom::glam::DVec2;
+use rayon::prelude::*;
+
+/// What the force pass found for one candidate pair at the last step.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct PairResult {
+    pub active: bool,
+    /// Force on the second body; the first receives the opposite.
+    pub force_on_j: DVec2,
+    /// Torque on the first body about its centre.
+    pub torque_i: f64,
+    /// Torque on the second body about its centre (0 for a wall).
+    pub torque_j: f64,
+    pub point: DVec2,
+    pub normal: DVec2,
+    pub area: f64,
+    pub energy: f64,
+    pub damping_power: f64,
+    pub friction_power: f64,
+}
+
+/// The candidate pairs of one kind (particle–particle or particle–wall), sorted, with the
+/// history `S` each keeps and the result of the last step, in parallel arrays.
+///
+/// [`relist`](Self::relist) takes a new sorted list and carries the history of every pair
+/// that stays; the old arrays are kept as spares, so that relisting allocates nothing once
+/// the arrays have grown to their working size.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ContactSet<S> {
+    pairs: Vec<[u32; 2]>,
+    states: Vec<S>,
+    results: Vec<PairResult>,
+    /// Per pair: whether another interaction carries it and its contact is off (empty when
+    /// no pair is suppressed).
+    suppressed: Vec<bool>,
+    spare_pairs: Vec<[u32; 2]>,
+    spare_states: Vec<S>,
+}
+
+impl<S: Default + Clone + Send> ContactSet<S> {
+    /// The candidate pairs.
+    pub fn pairs(&self) -> &[[u32; 2]] {
+        &self.pairs
+    }
+
+    /// The results of the last step, one per pair.
+    pub fn results(&self) -> &[PairResult] {
+        &self.results
+    }
+
+    /// The pairs that touched at the last step, with their results.
+    pub fn active(&self) -> impl Iterator<Item = ([u32; 2], &PairResult)> + '_ {
+        self.pairs
+            .iter()
+            .zip(&self.results)
+            .filter(|(_, r)| r.active)
+            .map(|(&p, r)| (p, r))
+    }
+
+    /// Replaces the list by the sorted pairs that `fill` pushes, carrying the history of
+    /// every pair that stays and resetting the others; the results are cleared.
+    pub fn relist(&mut self, fill: impl FnOnce(&mut Vec<[u32; 2]>)) {
+        std::mem::swap(&mut self.pairs, &mut self.spare_pairs);
+        std::mem::swap(&mut self.states, &mut self.spare_states);
+        self.pairs.clear();
+        fill(&mut self.pairs);
+        debug_assert!(self.pairs.windows(2).all(|w| w[0] < w[1]), "sorted");
+        carry_states(
+            &self.spare_pairs,
+            &mut self.spare_states,
+            &self.pairs,
+            &mut self.states,
+        );
+        self.results.clear();
+        self.results.resize(self.pairs.len(), PairResult::default());
+    }
+
+    /// Switches off the contact of every pair in `carried` (sorted), e.g. the bonded
+    /// pairs, and switches the others on.
+    pub fn suppress(&mut self, carried: &[[u32; 2]]) {
+        self.suppressed.clear();
+        self.suppressed.resize(self.pairs.len(), false);
+        let mut k = 0;
+        for (flag, p) in self.suppressed.iter_mut().zip(&self.pairs) {
+            while k < carried.len() && carried[k] < *p {
+                k += 1;
+            }
+            *flag = k < carried.len() && carried[k] == *p;
+        }
+    }
+
+    /// Computes every pair's result with `kernel(pair, history)`, in parallel in chunks of
+    /// at least `min_len` pairs, one result per pair. A suppressed pair gets no force and
+    /// its history is reset: none builds up while another interaction carries the pair.
+    pub fn compute<K>(&mut self, min_len: usize, kernel: K)
+    where
+        K: Fn([u32; 2], &mut S) -> PairResult + Sync + Send,
+    {
+        let suppressed = &self.suppressed;
+        self.results
+            .par_iter_mut()
+            .zip(self.states.par_iter_mut())
+            .zip(self.pairs.par_iter())
+            .enumerate()
+            .with_min_len(min_len)
+            .for_each(|(k, ((res, st), &pair))| {
+                *res = if !suppressed.is_empty() && suppressed[k] {
+                    *st = S::default();
+                    PairResult::default()
+                } else {
+                    kernel(pair, st)
+                };
+            });
+    }
+}
+
+/// Moves `old_states` of the pairs that stay in the new (sorted) list, resets the others.
+fn carry_states<S: Default + Clone>(
+    old_pairs: &[[u32; 2]],
+    old_states: &mut [S],
+    new_pairs: &[[u32; 2]],
+    new_states: &mut Vec<S>,
+) {
+    new_states.clear();
+    new_states.resize(new_pairs.len(), S::default());
+    let mut k = 0;
+    for (p, s) in new_pairs.iter().zip(new_states.iter_mut()) {
+        while k < old_pairs.len() && old_pairs[k] < *p {
+            k += 1;
+        }
+        if k < old_pairs.len() && old_pairs[k] == *p {
+            *s = std::mem::take(&mut old_states[k]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relisting_carries_the_histories_of_the_pairs_that_stay() {
+        let mut set = ContactSet::<u32>::default();
+        set.relist(|p| p.extend([[0, 1], [0, 2], [1, 2]]));
+        set.compute(1, |[i, j], s| {
+            *s = 10 * i + j;
+            PairResult::default()
+        });
+        set.relist(|p| p.extend([[0, 2], [1, 3]]));
+        assert_eq!(set.states, [2, 0]);
+        assert_eq!(set.results().len(), 2);
+    }
+
+    #[test]
+    fn suppressed_pairs_get_no_force_and_lose_their_history() {
+        let mut set = ContactSet::<u32>::default();
+        set.relist(|p| p.extend([[0, 1], [0, 2], [1, 2]]));
+        set.states = vec![5, 5, 5];
+        set.suppress(&[[0, 2], [4, 5]]);
+        set.compute(1, |_, s| {
+            *s += 1;
+            PairResult {
+                active: true,
+                ..Default::default()
+            }
+        });
+        assert_eq!(set.states, [6, 0, 6]);
+        assert_eq!(set.active().count(), 2);
+        assert!(set.active().all(|(p, _)| p != [0, 2]));
+    }
+}

@@ -1,0 +1,103 @@
+//! Changing the loading of a running simulation: wall motions and prescribed particle
+//! motions.
+
+use dem_cohesion::CohesionModel;
+use dem_contact::ContactLaw;
+use dem_geom::InvalidValue;
+use dem_integrate::Integrator;
+
+use crate::energy::gravity_potential;
+use crate::particle::{PRESCRIBED_ALL, free_part};
+use crate::{DemError, Motion, Simulation, WallMotion};
+
+/// The owner named in the [`InvalidValue`]s of these calls.
+const OWNER: &str = "Simulation";
+
+impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
+    /// Changes how wall `w` moves from the next step on (e.g. to ramp a platen's speed). A
+    /// servo set here starts with a zero integral.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1.0);
+    /// let mut sim = Simulation::builder(law).particle(p)
+    ///     .wall(Wall::half_plane(DVec2::new(0.0, -1.0), DVec2::Y).unwrap())
+    ///     .dt(1e-3).build().unwrap();
+    /// sim.set_wall_motion(0, WallMotion::Velocity(DVec2::new(0.0, 0.5))).unwrap();
+    /// assert!(sim.set_wall_motion(0, WallMotion::Velocity(DVec2::NAN)).is_err());
+    /// ```
+    pub fn set_wall_motion(&mut self, w: usize, motion: WallMotion) -> Result<(), DemError> {
+        if w >= self.walls.len() {
+            return Err(InvalidValue::new(OWNER, "wall index", w as f64, "no such wall").into());
+        }
+        motion.validate(w, self.walls.len())?;
+        self.walls.set_motion(w, motion);
+        Ok(())
+    }
+
+    /// Changes how the particles `ids` move from the next step on (a loading programme:
+    /// ramping a prescribed velocity up, holding, unloading, releasing a support).
+    ///
+    /// Prescribed components take their new velocity at once; components that become free
+    /// keep the velocity they had. When the set of prescribed components of a particle
+    /// changes, its integrator state is started afresh from its current acceleration (for
+    /// [`GearPc5`](crate::integrate::GearPc5) the higher derivatives are dropped, as at
+    /// the first step); a change of the prescribed velocities alone leaves it untouched.
+    /// The energy ledger stays balanced: the kinetic energy the change adds to or removes
+    /// from the free components is booked as driver work.
+    ///
+    /// Errors name the offending particle index or velocity; nothing is changed then.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let hex = ConvexPolygon::regular(6, 0.01).unwrap();
+    /// let mut sim = Simulation::builder(law)
+    ///     .particle(Particle::new(hex, Pose::default(), 3300.0).with_motion(Motion::Fixed))
+    ///     .dt(1e-5).build().unwrap();
+    /// // Ramp the support's speed up over ten steps.
+    /// for k in 1..=10 {
+    ///     let v = 1e-3 * k as f64 / 10.0;
+    ///     sim.set_motion(&[0], Motion::Prescribed { velocity: DVec2::new(0.0, v),
+    ///                                               angular_velocity: 0.0 }).unwrap();
+    ///     sim.step().unwrap();
+    /// }
+    /// assert_eq!(sim.velocity(0).y, 1e-3);
+    /// assert!(sim.set_motion(&[1], Motion::Fixed).is_err());
+    /// ```
+    pub fn set_motion(&mut self, ids: &[u32], motion: Motion) -> Result<(), DemError> {
+        motion.validate()?;
+        let (mask, prescribed) = motion.constraint();
+        if let Some(&i) = ids.iter().find(|&&i| i as usize >= self.dofs.len()) {
+            let bad = InvalidValue::new(
+                OWNER,
+                "motion: particle index",
+                f64::from(i),
+                "no such particle",
+            );
+            return Err(bad.into());
+        }
+        let kinetic_before = self.energy.ledger.kinetic;
+        let gravity_before = gravity_potential(&self.bodies, &self.dofs, self.gravity);
+        for &i in ids {
+            let i = i as usize;
+            let old = self.bodies.prescribed[i];
+            let dof = &mut self.dofs[i];
+            dof.v = free_part(dof.v, mask) + prescribed;
+            self.bodies.prescribed[i] = mask;
+            if old != mask && mask != PRESCRIBED_ALL {
+                let a = self.acceleration(i);
+                self.integrator
+                    .initialize(&self.dofs[i], &mut self.integrator_state[i], a);
+            }
+        }
+        // Keep the ledger's balance: what the change did to the free components' kinetic
+        // energy and to the gravity potential is the drivers' doing.
+        self.book_energy(None);
+        let gravity_after = gravity_potential(&self.bodies, &self.dofs, self.gravity);
+        self.energy
+            .constraints_changed(kinetic_before, gravity_before, gravity_after);
+        Ok(())
+    }
+}
