@@ -146,7 +146,7 @@ fn servo(pressure_over: [usize; 2], gain: f64, integral_time: f64) -> WallMotion
     })
 }
 
-fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
+fn run(o: &Options) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
     let started = Instant::now();
     let size = DVec2::new(o.width, o.height);
@@ -175,23 +175,23 @@ fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
     // wide test's side pressure lagged to 1.9 q by 3.75 % strain.
     let aspect = (o.width / o.height) / (0.40 / 0.64);
     let (side_gain, axial_gain) = (2e-7 * aspect, 2e-7 / aspect);
-    let half_plane = |p: DVec2, n: DVec2| Wall::half_plane(p, n).expect("valid wall");
+    let half_plane = Wall::half_plane;
     let mut sim = Simulation::builder(law)
         .particles(particles)
         .moving_wall(
-            half_plane(DVec2::ZERO, DVec2::Y),
+            half_plane(DVec2::ZERO, DVec2::Y)?,
             servo([LEFT, RIGHT], axial_gain, f64::INFINITY),
         )
         .moving_wall(
-            half_plane(DVec2::new(0.0, o.height), -DVec2::Y),
+            half_plane(DVec2::new(0.0, o.height), -DVec2::Y)?,
             servo([LEFT, RIGHT], axial_gain, f64::INFINITY),
         )
         .moving_wall(
-            half_plane(DVec2::ZERO, DVec2::X),
+            half_plane(DVec2::ZERO, DVec2::X)?,
             servo([BOTTOM, TOP], side_gain, f64::INFINITY),
         )
         .moving_wall(
-            half_plane(DVec2::new(o.width, 0.0), -DVec2::X),
+            half_plane(DVec2::new(o.width, 0.0), -DVec2::X)?,
             servo([BOTTOM, TOP], side_gain, f64::INFINITY),
         )
         .integrator(VelocityVerlet)
@@ -502,11 +502,7 @@ const RVE_SIZES: [f64; 5] = [3.0, 5.0, 7.0, 13.0, 39.0];
 
 /// The specimen's outline for homogenization: the box between the four plates, its lower
 /// left corner at (`x_left`, `y_bottom`).
-fn plates_outline(
-    sim: &Sim,
-    x_left: f64,
-    y_bottom: f64,
-) -> Result<SpecimenOutline, Box<dyn std::error::Error>> {
+fn plates_outline(sim: &Sim, x_left: f64, y_bottom: f64) -> Result<SpecimenOutline, DemError> {
     let size = DVec2::new(
         sim.wall_separation(LEFT, RIGHT),
         sim.wall_separation(BOTTOM, TOP),
@@ -524,12 +520,7 @@ struct RveStudy {
 impl RveStudy {
     /// RVE sets from the state at the start of the compression: base particles within half
     /// a spacing of the vertical centre line whose RVE circle fits in the specimen.
-    fn new(
-        sim: &Sim,
-        spacing: f64,
-        x_left: f64,
-        y_bottom: f64,
-    ) -> Result<Self, Box<dyn std::error::Error>> {
+    fn new(sim: &Sim, spacing: f64, x_left: f64, y_bottom: f64) -> Result<Self, DemError> {
         let start = snapshot(sim, None);
         let outline = plates_outline(sim, x_left, y_bottom)?;
         let d_mean = start.mean_diameter();
@@ -548,7 +539,7 @@ impl RveStudy {
     /// For every base particle of every size: its height and σ_yy/σ̄ (σ̄ the platens'
     /// average stress), one row per base particle and size: [size, x, y, σ_yy/σ̄ of the
     /// Love–Weber average, σ_yy/σ̄ of eq. 21, members].
-    fn evaluate(&self, sim: &Sim, axial: f64) -> Result<Vec<[f64; 6]>, Box<dyn std::error::Error>> {
+    fn evaluate(&self, sim: &Sim, axial: f64) -> Result<Vec<[f64; 6]>, DemError> {
         let now = snapshot(sim, Some(&self.start));
         let mut rows = Vec::new();
         for (set, n) in self.sets.iter().zip(RVE_SIZES) {
@@ -638,12 +629,7 @@ struct StrainMap {
 }
 
 impl StrainMap {
-    fn new(
-        sim: &Sim,
-        spacing: f64,
-        x_left: f64,
-        y_bottom: f64,
-    ) -> Result<Self, Box<dyn std::error::Error>> {
+    fn new(sim: &Sim, spacing: f64, x_left: f64, y_bottom: f64) -> Result<Self, DemError> {
         let start = snapshot(sim, None);
         let outline = plates_outline(sim, x_left, y_bottom)?;
         let set = RveSet::new(
@@ -663,7 +649,7 @@ impl StrainMap {
         size: DVec2,
         path: &std::path::Path,
         axial_strain: f64,
-    ) -> Result<(), Box<dyn std::error::Error>> {
+    ) -> Result<(), DemError> {
         let now = snapshot(sim, Some(&self.start));
         let mut strain = vec![f64::NAN; sim.particle_count()];
         for r in self.set.evaluate(&now)?.records {

@@ -116,7 +116,7 @@ fn main() {
     cli::main_with("concrete", options, run);
 }
 
-fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
+fn run(o: &Options) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
     let started = Instant::now();
     let mut curves = Vec::new();
@@ -210,11 +210,7 @@ fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
 }
 
 /// One random sample: builds it, compresses it, returns (strain, stress) every 20 steps.
-fn sample(
-    o: &Options,
-    k: u64,
-    started: Instant,
-) -> Result<Vec<(f64, f64)>, Box<dyn std::error::Error>> {
+fn sample(o: &Options, k: u64, started: Instant) -> Result<Vec<(f64, f64)>, DemError> {
     let seed = o.seed + k;
     let outline = Outline::rectangle(DVec2::ZERO, DVec2::splat(SIZE))?;
     let specimen = RandomLattice::new(o.spacing, 1.0, seed)?.build(&outline)?;

@@ -40,33 +40,41 @@ fn gas(seed: u64) -> Vec<Particle> {
 
 /// Runs for `duration`; returns (largest |E − E₀|/E₀ with E = kinetic + elastic, the
 /// change of the contact-free energy from start to the last contact-free instant).
-fn run<N: NormalLaw>(normal: N, dt: f64, duration: f64) -> (f64, f64) {
+fn run<N: NormalLaw>(normal: N, dt: f64, duration: f64) -> Result<(f64, f64), DemError> {
     let mut b = Simulation::builder(Composite::new(normal, Frictionless))
         .particles(gas(7))
         .integrator(VelocityVerlet)
         .dt(dt);
     for n in [DVec2::X, DVec2::Y, -DVec2::X, -DVec2::Y] {
-        b = b.wall(Wall::half_plane(-n * HALF, n).unwrap());
+        b = b.wall(Wall::half_plane(-n * HALF, n)?);
     }
-    let mut sim = b.build().expect("valid scene");
+    let mut sim = b.build()?;
     let e0 = sim.energy().kinetic;
     let (mut worst, mut free) = (0.0f64, 0.0);
     sim.run((duration / dt).round() as u64, &mut |s: &Simulation<
         _,
-        NoCohesion,
-        VelocityVerlet,
+        _,
+        _,
     >| {
         let e = s.energy();
         worst = worst.max(((e.kinetic + e.elastic - e0) / e0).abs());
         if s.contact_count() == 0 {
             free = (e.kinetic - e0) / e0;
         }
-    })
-    .expect("stable run");
-    (worst, free)
+    })?;
+    Ok((worst, free))
 }
 
 fn main() {
+    common::cli::main_with(
+        "energy_drift",
+        common::cli::no_options("usage: energy_drift"),
+        report,
+    );
+}
+
+/// Runs both laws at three steps and prints the table.
+fn report(_: &()) -> Result<(), DemError> {
     let duration = 0.3;
     println!("36 random polygons in a box, no damping or friction, velocity Verlet, {duration} s");
     println!(
@@ -74,7 +82,7 @@ fn main() {
         "normal law", "Δt (s)", "max |ΔE|/E₀", "ΔE/E₀ (contact-free)"
     );
     for dt in [2e-6, 1e-6, 5e-7] {
-        let (w, f) = run(FengOwen::new(2e11, 0.0).unwrap(), dt, duration);
+        let (w, f) = run(FengOwen::new(2e11, 0.0)?, dt, duration)?;
         println!(
             "{:>22} {:>9.1e} {:>16.3e} {:>22.3e}",
             "Feng–Owen (eq. 7)", dt, w, f
@@ -83,13 +91,14 @@ fn main() {
     for dt in [2e-6, 1e-6, 5e-7] {
         // Stiffness giving the same contact duration for a flat contact of 1 cm.
         let (w, f) = run(
-            TillemansHerrmann::new(2e11 * 0.01 * 0.0056, 0.0).unwrap(),
+            TillemansHerrmann::new(2e11 * 0.01 * 0.0056, 0.0)?,
             dt,
             duration,
-        );
+        )?;
         println!(
             "{:>22} {:>9.1e} {:>16.3e} {:>22.3e}",
             "Tillemans–Herrmann (5)", dt, w, f
         );
     }
+    Ok(())
 }

@@ -107,7 +107,7 @@ fn main() {
     cli::main_with("glued_nuts", options, run);
 }
 
-fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
+fn run(o: &Options) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
     let started = Instant::now();
     let specimen = glued_nut_specimen()?;

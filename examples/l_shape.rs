@@ -125,7 +125,7 @@ fn main() {
     cli::main_with("l_shape", options, run);
 }
 
-fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
+fn run(o: &Options) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
     let started = Instant::now();
     let outline = Outline::l_shape(

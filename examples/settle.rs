@@ -52,13 +52,10 @@ fn options() -> Result<Options, String> {
 }
 
 fn main() {
-    let opts = match options() {
-        Ok(o) => o,
-        Err(msg) => {
-            eprintln!("{msg}");
-            std::process::exit(2);
-        }
-    };
+    cli::main_with("settle", options, run);
+}
+
+fn run(opts: &Options) -> Result<(), DemError> {
     let radius = 0.007;
     let pitch = 2.8 * radius;
     let columns = 16;
@@ -85,23 +82,19 @@ fn main() {
     // E_n = 1e7 Pa (soft, for speed): k ≈ E·b₀/d_c ≈ 1e7 N/m; with M ≈ 0.4 kg, ω ≈ 5e3 1/s,
     // so Δt = 1e-5 s resolves a contact with ~60 steps. γ_n damps it at ζ ≈ 0.3.
     let law = Composite::new(
-        TillemansHerrmann::new(1e7, 3e3).unwrap(),
-        CoulombSpring::new(5e6, 0.5).unwrap(),
+        TillemansHerrmann::new(1e7, 3e3)?,
+        CoulombSpring::new(5e6, 0.5)?,
     );
     let half = 0.5 * width;
     let dt = 1e-5;
     let mut sim = Simulation::builder(law)
         .particles(particles)
-        .wall(Wall::half_plane(DVec2::ZERO, DVec2::Y).unwrap())
-        .wall(Wall::half_plane(DVec2::new(-half, 0.0), DVec2::X).unwrap())
-        .wall(Wall::half_plane(DVec2::new(half, 0.0), -DVec2::X).unwrap())
+        .wall(Wall::half_plane(DVec2::ZERO, DVec2::Y)?)
+        .wall(Wall::half_plane(DVec2::new(-half, 0.0), DVec2::X)?)
+        .wall(Wall::half_plane(DVec2::new(half, 0.0), -DVec2::X)?)
         .gravity(DVec2::new(0.0, -9.81))
         .dt(dt)
-        .build()
-        .unwrap_or_else(|e| {
-            eprintln!("cannot build the scene: {e}");
-            std::process::exit(1);
-        });
+        .build()?;
 
     println!(
         "settle: {} random polygons (5–8 vertices) into a box {:.0} cm wide, Δt = {dt:e} s",
@@ -112,7 +105,7 @@ fn main() {
         "{:>7} {:>13} {:>12} {:>12} {:>10}",
         "t (s)", "E_kin (J)", "mean A0/A", "max A0/A", "contacts"
     );
-    let report = |s: &Simulation<_>| {
+    let report = |s: &Simulation<_, _, _>| {
         let (mut sum, mut max, mut count) = (0.0f64, 0.0f64, 0usize);
         for c in s.contacts() {
             let a = match c.pair {
@@ -150,10 +143,7 @@ fn main() {
     let started = Instant::now();
     let steps = (opts.time / dt).round() as u64;
     let every = (0.05 / dt).round() as u64;
-    if let Err(e) = sim.run(steps, &mut Every::new(every, report)) {
-        eprintln!("the run failed: {e}");
-        std::process::exit(1);
-    }
+    sim.run(steps, &mut Every::new(every, report))?;
     let seconds = started.elapsed().as_secs_f64();
     println!(
         "{} steps in {seconds:.2} s: {:.2} million particle-steps per second ({} cores)",
@@ -161,4 +151,5 @@ fn main() {
         steps as f64 * opts.particles as f64 / seconds / 1e6,
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
+    Ok(())
 }

@@ -1,5 +1,6 @@
 //! Command-line handling shared by the examples.
 
+use dem_core::DemError;
 use dem_core::mesh::Specimen;
 
 /// The example's arguments after the program name, read flag by flag.
@@ -64,12 +65,21 @@ pub fn unknown(flag: &str, usage: &str) -> String {
     }
 }
 
+/// The options reader of an example that takes none: any argument is an error, `--help`
+/// prints `usage`.
+pub fn no_options(usage: &'static str) -> impl FnOnce() -> Result<(), String> {
+    move || match Args::new().flag() {
+        None => Ok(()),
+        Some(flag) => Err(unknown(&flag, usage)),
+    }
+}
+
 /// Runs an example: its options from `options` (on bad arguments: the message and exit
 /// code 2), then `run` (on failure: the error after `name`, exit code 1).
 pub fn main_with<O>(
     name: &str,
     options: impl FnOnce() -> Result<O, String>,
-    run: impl FnOnce(&O) -> Result<(), Box<dyn std::error::Error>>,
+    run: impl FnOnce(&O) -> Result<(), DemError>,
 ) {
     let o = match options() {
         Ok(o) => o,
@@ -85,10 +95,6 @@ pub fn main_with<O>(
 }
 
 /// The particles of the named group of `specimen`.
-pub fn group(specimen: &Specimen, name: &str) -> Result<Vec<u32>, String> {
-    specimen
-        .groups()
-        .get(name)
-        .map(<[u32]>::to_vec)
-        .ok_or(format!("the specimen has no group {name:?}"))
+pub fn group(specimen: &Specimen, name: &str) -> Result<Vec<u32>, DemError> {
+    Ok(specimen.require_group(name)?.to_vec())
 }

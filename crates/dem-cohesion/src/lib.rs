@@ -127,6 +127,11 @@
 //! let kt = model.tangent_stiffness(&bond, &k);
 //! assert!((kt[3][3] - 10.0).abs() < 1e-6);
 //! ```
+//!
+//! The repository's `examples/custom_cohesion.rs` takes the same idea to a whole scene: a
+//! spring that snaps at a critical strain, with an exact tangent, glueing two squares that
+//! are pulled apart, and tests that it snaps at the right strain and that the work of the
+//! pull is what the snap releases (`cargo test --example custom_cohesion`).
 
 mod beam;
 mod brittle;

@@ -68,6 +68,16 @@
 //! let law = Composite::new(DepthSpring { k: 1e7 }, ViscousCoulomb::new(0.3, 1e3).unwrap());
 //! # let _ = law;
 //! ```
+//!
+//! A law with a dashpot builds its force with [`NormalForce::spring_dashpot`], which applies
+//! the no-tension clamp and books the dissipation of the part applied. A law may also mix
+//! its pairs' properties its own way ([`ContactLaw::pair_properties`], eq. 6 by default).
+//!
+//! Two whole examples, each run in a scene and tested against a closed form, are in the
+//! repository: `examples/custom_normal_law.rs` (a spring–dashpot on the depth, whose
+//! contact time and restitution are checked) and `examples/custom_tangential_law.rs`
+//! (Coulomb friction smoothed with tanh, whose sliding distance is v²/(2μg)); run their
+//! tests with `cargo test --example custom_normal_law`.
 
 mod law;
 pub mod neighbour;

@@ -12,6 +12,14 @@ use crate::{ContactInput, InvalidValue, NormalForce, NormalLaw};
 /// * `stiffness` E_n⁽¹⁾: a modulus (Pa in SI; the paper's 100 kN/cm² = 1e9 Pa); the elastic
 ///   force for a slab of thickness t is `t·E_n·A₀/d_c`.
 /// * `damping` γ_n (1/s): viscous damping rate on the effective mass.
+/// * d_c is the pair's characteristic length of eq. 6, 1/d_c = 1/d_c,i + 1/d_c,j with
+///   d_c,i the equal-area diameter; **against a wall** it is the particle's own equal-area
+///   diameter (a wall is an infinitely large body), so a particle pressed on a wall feels
+///   half the stiffness it feels against an equal particle
+///   ([`PairProperties::against_wall`](crate::PairProperties::against_wall)). The law reads
+///   d_c from [`ContactInput::characteristic_length`].
+/// * A face contact of length b₀ and overlap depth δ (A₀ ≈ b₀·δ) has the normal stiffness
+///   `k = t·E_n·b₀/d_c` (N/m in SI).
 ///
 /// The elastic part has no potential (the force is not the gradient of a function of the
 /// configuration once contacts rotate): total energy is not conserved even without
@@ -98,8 +106,13 @@ impl NormalLaw for TillemansHerrmann {
 
 /// Feng–Owen type normal law (eq. 7): `f_n = t·E_n·A₀·b₀ − M_eff·γ_n·v_n`, clamped at zero.
 ///
-/// * `stiffness` E_n⁽²⁾ (N/m⁴ in SI; the paper's 1.0e2 N/cm⁴ = 1e10 N/m⁴).
-/// * `damping` γ_n (1/s).
+/// * `stiffness` E_n⁽²⁾ (N/m⁴ in SI; the paper's 1.0e2 N/cm⁴ = 1e10 N/m⁴): a force per
+///   unit thickness per unit of A₀·b₀ (m³), so no characteristic length enters, against a
+///   particle or a wall alike.
+/// * `damping` γ_n (1/s); the dashpot acts on M_eff, which is the particle's mass against a
+///   wall.
+/// * A face contact of length b₀ (A₀ ≈ b₀·δ) has the normal stiffness `k = t·E_n·b₀²`
+///   (N/m in SI).
 ///
 /// The elastic part is the derivative of the potential `W = ½·t·E_n·A₀²` (dA₀/dδ = b₀, and
 /// the geometry of [`mod@dem_geom::overlap`] makes the normal and contact point exactly those of

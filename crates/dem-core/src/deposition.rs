@@ -98,41 +98,13 @@ impl Deposition {
         particles: Vec<Particle>,
         law: C,
     ) -> Result<Deposited, DemError> {
-        const OWNER: &str = "Deposition";
-        InvalidValue::finite(OWNER, "left", self.left)?;
-        InvalidValue::require(
-            OWNER,
-            "right",
-            self.right,
-            self.right > self.left,
-            "must be finite and right of `left`",
-        )?;
-        InvalidValue::positive(OWNER, "gravity", self.gravity)?;
-        InvalidValue::positive(OWNER, "max_time", self.max_time)?;
-        InvalidValue::positive(OWNER, "rest_fraction", self.rest_fraction)?;
-        if self.check_every == 0 {
-            return Err(InvalidValue::new(OWNER, "check_every", 0.0, "must be at least 1").into());
-        }
-        if particles.is_empty() {
-            return Err(DemError::Missing {
-                what: "particles",
-                hint: "give the deposition at least one particle",
-            });
-        }
-        let n = particles.len() as f64;
-        let mean_mass = particles.iter().map(Particle::mass).sum::<f64>() / n;
-        let mean_d = particles
-            .iter()
-            .map(|p| p.shape.equal_area_diameter())
-            .sum::<f64>()
-            / n;
-        let threshold = self.rest_fraction * mean_mass * self.gravity * mean_d * n;
-        let wall = |p: DVec2, n: DVec2| Wall::half_plane(p, n).expect("finite, non-zero");
+        self.validate(&particles)?;
+        let threshold = self.rest_threshold(&particles);
         let mut sim = Simulation::builder(law)
             .particles(particles.iter().cloned())
-            .wall(wall(DVec2::new(0.0, self.floor), DVec2::Y))
-            .wall(wall(DVec2::new(self.left, 0.0), DVec2::X))
-            .wall(wall(DVec2::new(self.right, 0.0), -DVec2::X))
+            .wall(Wall::half_plane(DVec2::new(0.0, self.floor), DVec2::Y)?)
+            .wall(Wall::half_plane(DVec2::new(self.left, 0.0), DVec2::X)?)
+            .wall(Wall::half_plane(DVec2::new(self.right, 0.0), -DVec2::X)?)
             .gravity(DVec2::new(0.0, -self.gravity))
             .integrator(GearPc5::default())
             .dt(self.dt)
@@ -145,6 +117,60 @@ impl Deposition {
                 break;
             }
         }
+        Ok(self.collect(particles, &sim, at_rest))
+    }
+
+    /// Checks the box, the gravity, the rest criterion and that there is something to pour.
+    fn validate(&self, particles: &[Particle]) -> Result<(), DemError> {
+        const OWNER: &str = "Deposition";
+        InvalidValue::finite(OWNER, "floor", self.floor)?;
+        InvalidValue::finite(OWNER, "left", self.left)?;
+        InvalidValue::require(
+            OWNER,
+            "right",
+            self.right,
+            self.right > self.left,
+            "must be finite and right of `left`",
+        )?;
+        InvalidValue::positive(OWNER, "gravity", self.gravity)?;
+        InvalidValue::positive(OWNER, "max_time", self.max_time)?;
+        InvalidValue::positive(OWNER, "rest_fraction", self.rest_fraction)?;
+        if let Some(cut) = self.cut {
+            InvalidValue::finite(OWNER, "cut", cut)?;
+        }
+        if self.check_every == 0 {
+            return Err(InvalidValue::new(OWNER, "check_every", 0.0, "must be at least 1").into());
+        }
+        if particles.is_empty() {
+            return Err(DemError::Missing {
+                what: "particles",
+                hint: "give the deposition at least one particle",
+            });
+        }
+        Ok(())
+    }
+
+    /// The kinetic energy below which the set is at rest: `rest_fraction · M̄ g d̄` per
+    /// particle.
+    fn rest_threshold(&self, particles: &[Particle]) -> f64 {
+        let n = particles.len() as f64;
+        let mean_mass = particles.iter().map(Particle::mass).sum::<f64>() / n;
+        let mean_d = particles
+            .iter()
+            .map(|p| p.shape.equal_area_diameter())
+            .sum::<f64>()
+            / n;
+        self.rest_fraction * mean_mass * self.gravity * mean_d * n
+    }
+
+    /// The particles where the run left them, at rest, those reaching above the cut
+    /// removed.
+    fn collect<C: ContactLaw>(
+        &self,
+        particles: Vec<Particle>,
+        sim: &Simulation<C>,
+        at_rest: bool,
+    ) -> Deposited {
         let mut kept = Vec::new();
         let mut out = Vec::new();
         for (i, p) in particles.into_iter().enumerate() {
@@ -165,11 +191,11 @@ impl Deposition {
                 ..p
             });
         }
-        Ok(Deposited {
+        Deposited {
             particles: out,
             kept,
             time: sim.time(),
             at_rest,
-        })
+        }
     }
 }

@@ -40,13 +40,42 @@
 //! assert!(sim.energy().kinetic.is_finite());
 //! ```
 //!
+//! ## How it fits
+//! A [`Simulation`] is a handful of named parts, each in a file of its own: the particles'
+//! constants (shape, mass, constraints) and their placement at the current step; the
+//! degrees of freedom with the integrator's per-particle state; two contact sets
+//! (particle–particle and particle–wall: the sorted candidate pairs, each pair's law
+//! history and overlap warm start, the last results) kept by the neighbour list; the bond
+//! set of the cohesion model; the walls and their controllers; the background plate; the
+//! clock; the energy ledger. One [`step`](Simulation::step) is a fixed sequence over them —
+//! predict, move the walls, refresh the geometry, relist when the skin is used up, the
+//! force pass (contacts, walls, bonds, plate: each in parallel, one result per
+//! interaction), the per-particle sums in a fixed order, correct, bond events, ledger — so
+//! the same scene gives the same bits on any number of threads. `docs/architecture.md` in
+//! the repository draws the crates, the parts of a step and where a user plugs in.
+//!
+//! Errors of every layer convert into [`DemError`] with `?`; a number out of its range is
+//! always an [`InvalidValue`](geom::InvalidValue) that names its owner, its name and its
+//! value.
+//!
 //! ## Implementing your own
 //! Swap any part at compile time: a contact law is a [`ContactLaw`](contact::ContactLaw)
 //! (or a [`NormalLaw`](contact::NormalLaw) and a [`TangentialLaw`](contact::TangentialLaw)
 //! in a [`Composite`](contact::Composite)), a bond law a
 //! [`CohesionModel`](cohesion::CohesionModel), a time integrator an
-//! [`Integrator`](integrate::Integrator); observe a run with an [`Observer`]. See each
-//! crate's docs for a dozen-line example.
+//! [`Integrator`](integrate::Integrator); observe a run with an [`Observer`], which may
+//! also stop it ([`Flow::Stop`]) or fail it. Each crate's docs show a dozen-line impl; the
+//! repository has one whole example for each, written outside the crates, run in a scene
+//! and tested against a closed form (`cargo test --example NAME`):
+//!
+//! | extension point | example |
+//! | --- | --- |
+//! | normal law | `examples/custom_normal_law.rs`: a spring–dashpot on the depth A₀/b₀ |
+//! | tangential law | `examples/custom_tangential_law.rs`: Coulomb friction smoothed with tanh |
+//! | contact law picking laws by pair | `examples/steel_nuts.rs`: one softer particle |
+//! | cohesion model | `examples/custom_cohesion.rs`: a spring that snaps |
+//! | integrator | `examples/custom_integrator.rs`: symplectic Euler |
+//! | observer | `examples/custom_observer.rs`: a CSV writer and a stop-at-rest test in a tuple |
 
 mod access;
 mod background;

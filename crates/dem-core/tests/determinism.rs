@@ -79,8 +79,10 @@ fn run_on(threads: usize, parallel: bool) -> (Vec<u64>, usize) {
     pool.install(|| {
         let mut sim = scene(parallel);
         let mut contacts = 0;
-        sim.run(3000, &mut |s: &Simulation<_>| contacts += s.contact_count())
-            .unwrap();
+        sim.run(3000, &mut |s: &Simulation<_, _, _>| {
+            contacts += s.contact_count()
+        })
+        .unwrap();
         assert!(
             sim.candidate_pair_count() > 512,
             "too few pairs to split the work"

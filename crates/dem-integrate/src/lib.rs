@@ -152,6 +152,11 @@
 //! }
 //! assert!((dof.q - DVec3::X).length() < 1e-3);
 //! ```
+//!
+//! The same integrator drives a whole simulation in the repository's
+//! `examples/custom_integrator.rs`, whose tests check its free flight against the method's
+//! own closed form and its bounce off an undamped contact
+//! (`cargo test --example custom_integrator`).
 
 mod gear;
 mod verlet;

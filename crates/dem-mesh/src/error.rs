@@ -106,6 +106,14 @@ pub enum MeshError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// The specimen has no group of this name.
+    #[error("the specimen has no group `{name}` (it has: {known})")]
+    NoSuchGroup {
+        /// The name asked for.
+        name: String,
+        /// The groups it has, comma-separated.
+        known: String,
+    },
 }
 
 /// Checks that both coordinates of `p` are finite.

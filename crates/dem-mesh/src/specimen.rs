@@ -411,6 +411,21 @@ impl Specimen {
         self.groups.get(name).unwrap_or(&[])
     }
 
+    /// The members of group `name`, or an error naming the groups there are.
+    ///
+    /// ```
+    /// # use dem_mesh::{MeshError, hexagon_packing};
+    /// let s = hexagon_packing(2, 2, 0.01, 0.0).unwrap();
+    /// assert_eq!(s.require_group("bottom").unwrap(), &[0, 1]);
+    /// assert!(matches!(s.require_group("botom"), Err(MeshError::NoSuchGroup { .. })));
+    /// ```
+    pub fn require_group(&self, name: &str) -> Result<&[u32], MeshError> {
+        self.groups.get(name).ok_or_else(|| MeshError::NoSuchGroup {
+            name: name.to_owned(),
+            known: self.groups.names().collect::<Vec<_>>().join(", "),
+        })
+    }
+
     /// The typical particle size all tolerances are relative to (the lattice spacing, the
     /// hexagons' across-flats size).
     ///
