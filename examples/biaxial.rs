@@ -1,6 +1,6 @@
 //! The dense biaxial compression test of Section 5.5 (Figs. 15 and 16): about 2500 Voronoi
 //! particles in a 40 cm × 64 cm specimen under a constant side pressure q, compressed by
-//! top and bottom plates moving together.
+//! top and bottom platens moving together.
 //!
 //! ```text
 //! cargo run --release --example biaxial [-- options]
@@ -17,15 +17,15 @@
 //! Data of the paper in SI: E_n = 100 kN/cm² = 1e9 Pa (eq. 5), ρ = 5 g/cm³ = 5000 kg/m³,
 //! γ_n = 1e5 1/s, μ_t = γ_t = 0 (eq. 8: no tangential force), Δt = 1e-6 s,
 //! q = 1 kN/cm² = 1e7 Pa, unit thickness. The run first consolidates the specimen with q
-//! on all four sides (servo-controlled plates), then drives the top and bottom plates
+//! on all four sides (servo-controlled platens), then drives the top and bottom platens
 //! towards each other — their speed ramps up linearly over 2 ms, then stays constant —
-//! while the side plates keep the pressure q over the current height.
+//! while the side platens keep the pressure q over the current height.
 //!
 //! It writes `load_displacement.csv` (axial strain and displacement, the axial stress
 //! normalised by q as in Fig. 16, lateral and volumetric strain), `load_displacement.svg`,
 //! and pictures of the specimen with its initially vertical centre line marked (Fig. 15):
 //! `specimen_initial.svg`, `specimen_peak.svg`, `specimen_final.svg`, and the part of each
-//! particle's displacement that the plates' homogeneous deformation does not explain,
+//! particle's displacement that the platens' homogeneous deformation does not explain,
 //! where the shear bands stand out: `nonaffine_final.svg`.
 //!
 //! The RVE size study of Fig. 17 runs alongside: at three load stages (hardening, just
@@ -125,13 +125,13 @@ fn main() {
     cli::main_with("biaxial", options, run);
 }
 
-/// A plate held at the pressure q over the distance between two other plates.
+/// A platen held at the pressure q over the distance between two other platens.
 ///
-/// The specimen is ~6e8 N/m stiff against a plate, and a pressure wave crosses it in
+/// The specimen is ~6e8 N/m stiff against a platen, and a pressure wave crosses it in
 /// ~1 ms. Gain 2e-7 m/(N·s) relaxes the force in ~8 ms, slow against the crossing, so the
-/// loop does not ring (1e-6 does). While the specimen is compressed the side plates must
+/// loop does not ring (1e-6 does). While the specimen is compressed the side platens must
 /// follow its lateral expansion, at up to ~0.1 m/s after the peak; a proportional servo
-/// would lag by speed/gain (8 % of q), so the side plates get an integral part too, with an
+/// would lag by speed/gain (8 % of q), so the side platens get an integral part too, with an
 /// integral time of 40 ms, five times the loop's.
 fn servo(pressure_over: [usize; 2], gain: f64, integral_time: f64) -> WallMotion {
     WallMotion::Servo(Servo {
@@ -168,10 +168,10 @@ fn run(o: &Options) -> Result<(), DemError> {
         ViscousCoulomb::new(0.0, 0.0)?,
     );
     // The servo gains keep each loop's time constant at ~8 ms whatever the shape: the
-    // specimen's stiffness against a plate is about E·(plate length)/(distance to the
-    // opposite plate), so a side plate of the wide test (1.02 m × 0.38 m) meets a specimen
+    // specimen's stiffness against a platen is about E·(platen length)/(distance to the
+    // opposite platen), so a side platen of the wide test (1.02 m × 0.38 m) meets a specimen
     // 4.3 times softer than in the dense test (0.40 m × 0.64 m), and its gain is 4.3 times
-    // larger; the top and bottom plates the reverse. With the gains of the dense test the
+    // larger; the top and bottom platens the reverse. With the gains of the dense test the
     // wide test's side pressure lagged to 1.9 q by 3.75 % strain.
     let aspect = (o.width / o.height) / (0.40 / 0.64);
     let (side_gain, axial_gain) = (2e-7 * aspect, 2e-7 / aspect);
@@ -453,7 +453,7 @@ fn percentile_98(mut values: Vec<f64>) -> f64 {
 }
 
 /// Colours each particle by the part of its displacement since the start of the
-/// compression that the homogeneous deformation of the plates does not explain: the shear
+/// compression that the homogeneous deformation of the platens does not explain: the shear
 /// bands stand out as the bands where the particles slip past each other.
 fn draw_nonaffine(
     sim: &Sim,
@@ -468,9 +468,9 @@ fn draw_nonaffine(
         sim.wall_separation(BOTTOM, TOP),
         sim.wall_separation(LEFT, RIGHT),
     );
-    // The affine map carrying the plates' box at the start of the compression onto
+    // The affine map carrying the platens' box at the start of the compression onto
     // today's: `corner0` and `corner` are the displacements of the bottom-left corner (the
-    // left and bottom plates), the box was w0 × h0 and is w × h.
+    // left and bottom platens), the box was w0 × h0 and is w × h.
     let corner = DVec2::new(
         sim.wall_displacement(LEFT).x,
         sim.wall_displacement(BOTTOM).y,
@@ -500,7 +500,7 @@ fn draw_nonaffine(
 /// The RVE sizes of Fig. 17, in particles across.
 const RVE_SIZES: [f64; 5] = [3.0, 5.0, 7.0, 13.0, 39.0];
 
-/// The specimen's outline for homogenization: the box between the four plates, its lower
+/// The specimen's outline for homogenization: the box between the four platens, its lower
 /// left corner at (`x_left`, `y_bottom`).
 fn plates_outline(sim: &Sim, x_left: f64, y_bottom: f64) -> Result<SpecimenOutline, DemError> {
     let size = DVec2::new(

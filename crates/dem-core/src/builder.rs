@@ -114,7 +114,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationBuilder<C, B, I> 
         self.moving_wall(wall, WallMotion::Fixed)
     }
 
-    /// Adds a wall that moves (a loading plate or platen): with a prescribed velocity, or held by a servo
+    /// Adds a wall that moves (a loading platen): with a prescribed velocity, or held by a servo
     /// controller at a force or pressure. Walls are numbered in the order they are added.
     ///
     /// ```

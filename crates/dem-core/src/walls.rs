@@ -35,13 +35,13 @@ pub enum WallMotion {
 /// the time a pressure wave needs to cross the specimen, or the loop rings.
 ///
 /// The proportional part alone lags by `speed/gain` when the wall has to keep moving (a
-/// side plate following a dilating specimen); the integral part, with `integral_time`
+/// side platen following a dilating specimen); the integral part, with `integral_time`
 /// several times that time constant, removes the lag. `integral_time = ∞` switches it
 /// off. The integral is not accumulated while the speed is clamped (no wind-up).
 ///
 /// ```
 /// use dem_core::prelude::*;
-/// // The constant side pressure q = 1 kN/cm² of the biaxial test on a plate whose loaded
+/// // The constant side pressure q = 1 kN/cm² of the biaxial test on a platen whose loaded
 /// // length is the distance between walls 0 and 1, for a unit thickness.
 /// let servo = Servo {
 ///     target: ServoTarget::Pressure { pressure: 1e7, between: [0, 1], thickness: 1.0 },
@@ -68,8 +68,8 @@ pub struct Servo {
 pub enum ServoTarget {
     /// A normal force (N in SI), ≥ 0.
     Force(f64),
-    /// A pressure acting on the length between two other walls (e.g. the side plates of a
-    /// biaxial test loaded over the current distance between top and bottom plates), times
+    /// A pressure acting on the length between two other walls (e.g. the side platens of
+    /// a biaxial test loaded over the current distance between top and bottom platens), times
     /// an out-of-plane thickness: `F = pressure · separation · thickness`.
     Pressure {
         /// The pressure (Pa in SI), ≥ 0.

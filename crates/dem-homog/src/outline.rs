@@ -108,7 +108,7 @@ impl SpecimenOutline {
 
     /// The bounding box of the particles' reference placements, each particle taken as
     /// the disc of its equal-area diameter: the outline to use when the specimen's own is
-    /// not at hand (a rectangular specimen between plates).
+    /// not at hand (a rectangular specimen between platens).
     ///
     /// ```
     /// use dem_homog::{Snapshot, SpecimenOutline};
