@@ -199,17 +199,14 @@ impl AggregatePlacement {
     /// assert!(p.validate().is_err());
     /// ```
     pub fn validate(&self) -> Result<(), MeshError> {
-        if !(self.target_fraction.is_finite()
-            && self.target_fraction > 0.0
-            && self.target_fraction < 1.0)
-        {
-            return Err(MeshError::from(InvalidValue::new(
-                OWNER,
-                "target_fraction",
-                self.target_fraction,
-                "must lie in (0, 1)",
-            )));
-        }
+        let f = self.target_fraction;
+        InvalidValue::require(
+            OWNER,
+            "target_fraction",
+            f,
+            f > 0.0 && f < 1.0,
+            "must lie in (0, 1)",
+        )?;
         InvalidValue::non_negative(OWNER, "min_gap", self.min_gap)?;
         if self.max_attempts == 0 {
             return Err(MeshError::InvalidCount {
@@ -233,14 +230,13 @@ impl AggregatePlacement {
                     InvalidValue::non_negative(OWNER, "fraction", c.fraction)?;
                     sum += c.fraction;
                 }
-                if !(sum > 0.0 && sum.is_finite()) {
-                    return Err(MeshError::from(InvalidValue::new(
-                        OWNER,
-                        "fraction",
-                        sum,
-                        "the shares must sum to a positive, finite value",
-                    )));
-                }
+                InvalidValue::require(
+                    OWNER,
+                    "fraction",
+                    sum,
+                    sum > 0.0,
+                    "the shares must sum to a positive, finite value",
+                )?;
             }
             Grading::Uniform {
                 min_diameter,

@@ -148,25 +148,21 @@ impl Porosity {
     /// assert!(p.validate().is_err());
     /// ```
     pub fn validate(&self) -> Result<(), MeshError> {
-        if !(self.min_scale.is_finite() && self.min_scale > 0.0 && self.min_scale <= 1.0) {
-            return Err(MeshError::from(InvalidValue::new(
-                OWNER,
-                "min_scale",
-                self.min_scale,
-                "must lie in (0, 1]",
-            )));
-        }
-        if !(self.max_scale.is_finite()
-            && self.max_scale >= self.min_scale
-            && self.max_scale <= 1.0)
-        {
-            return Err(MeshError::from(InvalidValue::new(
-                OWNER,
-                "max_scale",
-                self.max_scale,
-                "must lie in [min_scale, 1]",
-            )));
-        }
+        let (min, max) = (self.min_scale, self.max_scale);
+        InvalidValue::require(
+            OWNER,
+            "min_scale",
+            min,
+            min > 0.0 && min <= 1.0,
+            "must lie in (0, 1]",
+        )?;
+        InvalidValue::require(
+            OWNER,
+            "max_scale",
+            max,
+            max >= min && max <= 1.0,
+            "must lie in [min_scale, 1]",
+        )?;
         InvalidValue::non_negative(OWNER, "max_rotation", self.max_rotation)?;
         Ok(())
     }
