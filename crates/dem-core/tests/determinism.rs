@@ -100,3 +100,30 @@ fn same_bits_on_one_and_two_threads() {
     assert!(one == two, "1 and 2 threads differ");
     assert!(one == serial, "parallel and serial differ");
 }
+
+#[test]
+fn a_cloned_simulation_branches_with_the_same_bits() {
+    // Run, clone mid-run, and continue both: the branch carries every history (contacts,
+    // overlap warm starts, integrator state, clock, ledger), so both end in the same bits
+    // as a run that was never cloned.
+    let mut straight = scene(true);
+    straight.run(2000, &mut ()).unwrap();
+    let mut original = scene(true);
+    original.run(1000, &mut ()).unwrap();
+    let mut branch = original.clone();
+    original.run(1000, &mut ()).unwrap();
+    branch.run(1000, &mut ()).unwrap();
+    assert_eq!(branch.step_count(), 2000);
+    assert!(
+        fingerprint(&branch) == fingerprint(&straight),
+        "the branch drifted"
+    );
+    assert!(fingerprint(&original) == fingerprint(&straight));
+    // And a branch changed on its own does not touch the original.
+    branch
+        .set_wall_motion(0, WallMotion::Velocity(DVec2::new(0.1, 0.0)))
+        .unwrap();
+    branch.run(100, &mut ()).unwrap();
+    assert!(fingerprint(&branch) != fingerprint(&original));
+    assert_eq!(original.wall_velocity(0), DVec2::ZERO);
+}

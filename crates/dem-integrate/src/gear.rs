@@ -355,6 +355,12 @@ impl Integrator for GearPc5 {
         state.c += (60.0 * alpha[5] / (h * h * h)) * da;
     }
 
+    /// From the spectral radius of the one-step matrix
+    /// ([`gear_spectral_step`](crate::stability::gear_spectral_step)).
+    fn stable_step(&self, omega: f64, damping_rate: f64) -> f64 {
+        crate::stability::gear_spectral_step(self.alpha(), omega, damping_rate)
+    }
+
     #[inline]
     fn name(&self) -> &'static str {
         "GearPc5"

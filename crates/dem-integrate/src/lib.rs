@@ -159,6 +159,7 @@
 //! (`cargo test --example custom_integrator`).
 
 mod gear;
+pub mod stability;
 mod verlet;
 
 pub use gear::{ForceDependence, GearPc5, GearState};
@@ -316,6 +317,37 @@ pub trait Integrator: Send + Sync + Clone + std::fmt::Debug {
     /// `accel` = M⁻¹(f + f̂) computed at the predicted state. `dt` must be the
     /// one passed to the preceding [`predict`](Integrator::predict).
     fn correct(&self, dof: &mut Dof, state: &mut Self::State, accel: DVec3, dt: f64);
+
+    /// The largest Δt for which the method is stable on the test equation
+    /// ẍ = −ω²x − γẋ (`omega` = ω ≥ 0 in 1/s, `damping_rate` = γ ≥ 0 in 1/s), with the
+    /// force evaluated at the state `predict` leaves, as the simulation evaluates it. A
+    /// particle on springs k and dashpots c is such an oscillator with ω² = k/m, γ = c/m;
+    /// the simulation's step estimate asks this for its stiffest and most damped mode (see
+    /// [`stability`]). Infinite when ω = γ = 0, NaN for a negative or non-finite input.
+    ///
+    /// The default measures it by running the method on the test equation
+    /// ([`stability::probe_stable_step`]); methods with a known limit override it.
+    ///
+    /// ```
+    /// use dem_integrate::{Dof, Integrator, VelocityVerlet};
+    /// use glam::DVec3;
+    ///
+    /// /// Symplectic Euler, which keeps the default.
+    /// #[derive(Clone, Debug)]
+    /// struct Euler;
+    /// impl Integrator for Euler {
+    ///     type State = DVec3;
+    ///     fn initialize(&self, _: &Dof, a: &mut DVec3, accel: DVec3) { *a = accel; }
+    ///     fn predict(&self, d: &mut Dof, a: &mut DVec3, dt: f64) { d.v += *a * dt; d.q += d.v * dt; }
+    ///     fn correct(&self, _: &mut Dof, a: &mut DVec3, accel: DVec3, _: f64) { *a = accel; }
+    /// }
+    /// // Undamped, symplectic Euler is stable to ωΔt = 2, like Verlet.
+    /// assert!((Euler.stable_step(1.0, 0.0) - 2.0).abs() < 1e-3);
+    /// assert_eq!(VelocityVerlet.stable_step(1.0, 0.0), 2.0);
+    /// ```
+    fn stable_step(&self, omega: f64, damping_rate: f64) -> f64 {
+        stability::probe_stable_step(self, omega, damping_rate)
+    }
 
     /// A short human-readable name of the method, for logs and snapshots.
     /// The default is the type's name without its module path.

@@ -76,6 +76,24 @@ pub struct VerletState {
 /// `largest_stable_step_spectral` in `tests/harmonic_oscillator.rs` find
 /// 2.0000 (to 10⁻⁵) by simulation and by the spectral radius.
 ///
+/// # Stability with damping: ω²Δt² + 2γΔt ≤ 4
+///
+/// On ẍ = −ω²x − γẋ the force sees the half-step velocity u = v + ½aΔt that `predict`
+/// leaves. Between two such half-step velocities one step is x' = x + Δt·u,
+/// u' = u + Δt·(−ω²x' − γu); with X = ωx, h = ωΔt and g = γΔt:
+///
+/// ```text
+/// X' = X + h u
+/// u' = −h X + (1 − g − h²) u
+/// ```
+///
+/// The matrix has determinant 1 − g and trace 2 − g − h². Both roots of
+/// λ² − (2 − g − h²)λ + (1 − g) lie in the unit disc exactly when |1 − g| ≤ 1 and
+/// |2 − g − h²| ≤ 2 − g, that is for 0 ≤ g ≤ 2 and **h² + 2g ≤ 4**: without damping
+/// ωΔt ≤ 2 as above, with damping alone γΔt ≤ 2, and in between the step
+/// Δt = 4/(γ + √(γ² + 4ω²)) ([`stable_step`](Integrator::stable_step)). The stiffness and
+/// the damping share one budget: a contact at ωΔt = 1 tolerates γΔt up to 1.5.
+///
 /// ```
 /// use dem_integrate::{Dof, Integrator, VelocityVerlet};
 /// use glam::DVec3;
@@ -117,6 +135,12 @@ impl Integrator for VelocityVerlet {
     fn correct(&self, dof: &mut Dof, state: &mut VerletState, accel: DVec3, dt: f64) {
         dof.v += (0.5 * dt) * accel;
         state.a = accel;
+    }
+
+    /// ω²Δt² + 2γΔt ≤ 4 ([`verlet_stable_step`](crate::stability::verlet_stable_step);
+    /// derivation in the type docs).
+    fn stable_step(&self, omega: f64, damping_rate: f64) -> f64 {
+        crate::stability::verlet_stable_step(omega, damping_rate)
     }
 
     #[inline]
