@@ -193,12 +193,7 @@ const PROBE_GROWTH: f64 = 1e-5;
 /// starts (one per component of a [`Dof`]) are run for [`PROBE_STEPS`] steps, and the run
 /// is unstable when the largest energy-like norm x² + (v/s)² of the last quarter exceeds
 /// that of the second quarter by more than [`PROBE_GROWTH`] per step, or is not finite.
-fn probe_is_stable<I: Integrator + ?Sized>(
-    integrator: &I,
-    omega: f64,
-    damping: f64,
-    dt: f64,
-) -> bool {
+fn probe_is_stable<I: Integrator>(integrator: &I, omega: f64, damping: f64, dt: f64) -> bool {
     let s = omega.max(damping);
     let accel = |d: &Dof| -omega * omega * d.q - damping * d.v;
     let mut dof = Dof::new(DVec3::new(1.0, 0.0, 1.0), DVec3::new(0.0, s, -0.3 * s));
@@ -212,7 +207,7 @@ fn probe_is_stable<I: Integrator + ?Sized>(
         if !n.is_finite() {
             return false;
         }
-        if k >= PROBE_STEPS / 4 && k < PROBE_STEPS / 2 {
+        if (PROBE_STEPS / 4..PROBE_STEPS / 2).contains(&k) {
             mid = mid.max(n);
         } else if k >= 3 * PROBE_STEPS / 4 {
             late = late.max(n);
@@ -240,11 +235,7 @@ fn probe_is_stable<I: Integrator + ?Sized>(
 ///     assert!((probed - verlet_stable_step(w, g)).abs() < 1e-3 * probed, "{w} {g}");
 /// }
 /// ```
-pub fn probe_stable_step<I: Integrator + ?Sized>(
-    integrator: &I,
-    omega: f64,
-    damping_rate: f64,
-) -> f64 {
+pub fn probe_stable_step<I: Integrator>(integrator: &I, omega: f64, damping_rate: f64) -> f64 {
     if !valid(omega, damping_rate) {
         return f64::NAN;
     }
