@@ -16,7 +16,7 @@ fn bounded<I: Integrator>(integrator: &I, omega: f64, gamma: f64, dt: f64, steps
     integrator.initialize(&dof, &mut state, accel(&dof));
     for _ in 0..steps {
         integrator.step(&mut dof, &mut state, dt, accel);
-        if !(dof.q.x.abs() <= 20.0) {
+        if dof.q.x.is_nan() || dof.q.x.abs() > 20.0 {
             return false;
         }
     }
