@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::gradient::{self, GradientFit};
 use crate::rve::{BoundaryRule, RveSet};
-use crate::{FitOrder, HomogError, RveIssue, Snapshot};
+use crate::{FitOrder, HomogError, ParticleState, RveIssue, Snapshot};
 
 /// a ⊗ b, (a ⊗ b)_rc = a_r b_c.
 pub(crate) fn outer(a: DVec2, b: DVec2) -> DMat2 {
@@ -215,6 +215,72 @@ struct Entry {
 
 const OUTSIDE: u32 = u32::MAX;
 
+impl Entry {
+    /// A placeholder, overwritten when the buckets are filled.
+    const EMPTY: Self = Self {
+        partner: OUTSIDE,
+        force: DVec2::ZERO,
+        moment: 0.0,
+        point: DVec2::ZERO,
+    };
+
+    /// The entries of an interaction `[i, j]` whose force on j is `force_on_j` (and its
+    /// opposite on i), acting at `point`, with `moments` about i's and j's centres.
+    fn both(
+        [i, j]: [u32; 2],
+        force_on_j: DVec2,
+        moments: [f64; 2],
+        point: DVec2,
+    ) -> [(u32, Self); 2] {
+        [
+            (
+                i,
+                Self {
+                    partner: j,
+                    force: -force_on_j,
+                    moment: moments[0],
+                    point,
+                },
+            ),
+            (
+                j,
+                Self {
+                    partner: i,
+                    force: force_on_j,
+                    moment: moments[1],
+                    point,
+                },
+            ),
+        ]
+    }
+}
+
+/// Every interaction of `s` as (particle, entry), in the fixed order contacts, bonds,
+/// external forces; a contact or bond gives i's entry, then j's.
+fn entries(s: &Snapshot) -> impl Iterator<Item = (u32, Entry)> + '_ {
+    let x = move |i: u32| s.particles[i as usize].position;
+    let contacts = s.contacts.iter().flat_map(move |c| {
+        let [i, j] = c.pair;
+        let f = c.force_on_j;
+        let moments = [(c.point - x(i)).perp_dot(-f), (c.point - x(j)).perp_dot(f)];
+        Entry::both(c.pair, f, moments, c.point)
+    });
+    let bonds = s.bonds.iter().flat_map(move |b| {
+        let [i, j] = b.pair;
+        Entry::both(b.pair, b.force_on_j, b.torque, 0.5 * (x(i) + x(j)))
+    });
+    let external = s.external.iter().map(move |e| {
+        let entry = Entry {
+            partner: OUTSIDE,
+            force: e.force,
+            moment: (e.point - x(e.particle)).perp_dot(e.force),
+            point: e.point,
+        };
+        (e.particle, entry)
+    });
+    contacts.chain(bonds).chain(external)
+}
+
 /// The interactions of a snapshot bucketed per particle (flat, with offsets), in the fixed
 /// order contacts, bonds, external forces.
 struct Buckets {
@@ -223,92 +289,26 @@ struct Buckets {
 }
 
 impl Buckets {
+    /// Buckets every interaction of `s`: a counting pass for the offsets, then a fill.
     fn new(s: &Snapshot) -> Self {
         let n = s.particles.len();
         let mut offsets = vec![0usize; n + 1];
-        for c in &s.contacts {
-            offsets[c.pair[0] as usize + 1] += 1;
-            offsets[c.pair[1] as usize + 1] += 1;
-        }
-        for b in &s.bonds {
-            offsets[b.pair[0] as usize + 1] += 1;
-            offsets[b.pair[1] as usize + 1] += 1;
-        }
-        for e in &s.external {
-            offsets[e.particle as usize + 1] += 1;
+        for (i, _) in entries(s) {
+            offsets[i as usize + 1] += 1;
         }
         for i in 0..n {
             offsets[i + 1] += offsets[i];
         }
         let mut fill = offsets.clone();
-        let empty = Entry {
-            partner: OUTSIDE,
-            force: DVec2::ZERO,
-            moment: 0.0,
-            point: DVec2::ZERO,
-        };
-        let mut entries = vec![empty; offsets[n]];
-        let mut put = |i: u32, e: Entry| {
-            entries[fill[i as usize]] = e;
+        let mut entries_out = vec![Entry::EMPTY; offsets[n]];
+        for (i, e) in entries(s) {
+            entries_out[fill[i as usize]] = e;
             fill[i as usize] += 1;
-        };
-        let x = |i: u32| s.particles[i as usize].position;
-        for c in &s.contacts {
-            let [i, j] = c.pair;
-            let f = c.force_on_j;
-            put(
-                i,
-                Entry {
-                    partner: j,
-                    force: -f,
-                    moment: (c.point - x(i)).perp_dot(-f),
-                    point: c.point,
-                },
-            );
-            put(
-                j,
-                Entry {
-                    partner: i,
-                    force: f,
-                    moment: (c.point - x(j)).perp_dot(f),
-                    point: c.point,
-                },
-            );
         }
-        for b in &s.bonds {
-            let [i, j] = b.pair;
-            let mid = 0.5 * (x(i) + x(j));
-            put(
-                i,
-                Entry {
-                    partner: j,
-                    force: -b.force_on_j,
-                    moment: b.torque[0],
-                    point: mid,
-                },
-            );
-            put(
-                j,
-                Entry {
-                    partner: i,
-                    force: b.force_on_j,
-                    moment: b.torque[1],
-                    point: mid,
-                },
-            );
+        Self {
+            offsets,
+            entries: entries_out,
         }
-        for e in &s.external {
-            put(
-                e.particle,
-                Entry {
-                    partner: OUTSIDE,
-                    force: e.force,
-                    moment: (e.point - x(e.particle)).perp_dot(e.force),
-                    point: e.point,
-                },
-            );
-        }
-        Self { offsets, entries }
     }
 
     fn of(&self, i: u32) -> &[Entry] {
@@ -460,6 +460,8 @@ impl RveSet {
         }
     }
 
+    /// The averages of RVE `k` over its boundary polygon (eqs. 21–25), from the boundary
+    /// particles in `scratch`.
     fn averages(
         &self,
         k: usize,
@@ -467,12 +469,49 @@ impl RveSet {
         scratch: &mut Scratch,
         mean_rotation: f64,
     ) -> Result<Averages, RveIssue> {
+        let pb = &s.particles[self.bases[k] as usize];
+        self.boundary_polygon(k, s, scratch)?;
+        let strains = PolygonIntegrals::new(&scratch.polygon, s, pb, self.radius)?;
+        let sums = BoundarySums::new(&scratch.boundary, s, pb);
+        let h = strains.h;
+        let inv = 1.0 / (strains.v * s.thickness);
+        let member_area: f64 = self
+            .members(k)
+            .iter()
+            .map(|&i| 0.25 * PI * s.particles[i as usize].diameter.powi(2))
+            .sum();
+        Ok(Averages {
+            reference_volume: strains.v0,
+            volume: strains.v,
+            polygon_len: scratch.polygon.len(),
+            member_area,
+            stress: sums.stress * inv,
+            contact_stress: sums.contact_stress * (1.0 / (member_area * s.thickness)),
+            couple_stress: sums.couple * inv,
+            moment_stress: sums.moment_stress * inv,
+            net_force: sums.net_force,
+            boundary_moment: sums.boundary_moment,
+            net_moment: sums.net_moment,
+            strain: (h + h.transpose()) * 0.5,
+            displacement_gradient: h,
+            velocity_gradient: strains.l,
+            curvature: strains.kappa,
+            mean_rotation,
+        })
+    }
+
+    /// Fills `scratch.polygon` with the vertices of RVE `k`'s boundary polygon, ordered by
+    /// the angle of their reference offset about the base particle (ties: nearer first,
+    /// then by index), or says why there is no such polygon.
+    fn boundary_polygon(
+        &self,
+        k: usize,
+        s: &Snapshot,
+        scratch: &mut Scratch,
+    ) -> Result<(), RveIssue> {
         let base = self.bases[k];
         let pb = &s.particles[base as usize];
         let offset0 = |i: u32| s.particles[i as usize].reference_position - pb.reference_position;
-
-        // The polygon's vertices, ordered by the angle of their reference offset about the
-        // base particle (ties: nearer first, then by index).
         scratch.polygon.clear();
         match self.options.boundary {
             BoundaryRule::Interactions => {
@@ -498,29 +537,61 @@ impl RveSet {
                 }
             }
         }
-        let poly = &mut scratch.polygon;
-        if poly.len() < 3 {
-            return Err(RveIssue::TooFewBoundaryParticles { count: poly.len() });
-        }
-        poly.sort_by(|a, b| {
-            a.0.total_cmp(&b.0)
-                .then(a.1.total_cmp(&b.1))
-                .then(a.2.cmp(&b.2))
-        });
-        let m = poly.len();
-        let gap = (0..m)
-            .map(|i| {
-                if i + 1 < m {
-                    poly[i + 1].0 - poly[i].0
-                } else {
-                    poly[0].0 + 2.0 * PI - poly[m - 1].0
-                }
-            })
-            .fold(0.0, f64::max);
-        if gap >= PI {
-            return Err(RveIssue::NotEnclosing { gap });
-        }
+        sort_enclosing(&mut scratch.polygon)
+    }
+}
 
+/// Sorts the polygon's vertices (angle, squared distance, particle) by angle, distance and
+/// index; an issue unless there are three or more and no angular gap reaches π.
+fn sort_enclosing(poly: &mut [(f64, f64, u32)]) -> Result<(), RveIssue> {
+    if poly.len() < 3 {
+        return Err(RveIssue::TooFewBoundaryParticles { count: poly.len() });
+    }
+    poly.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.2.cmp(&b.2))
+    });
+    let m = poly.len();
+    let gap = (0..m)
+        .map(|i| {
+            if i + 1 < m {
+                poly[i + 1].0 - poly[i].0
+            } else {
+                poly[0].0 + 2.0 * PI - poly[m - 1].0
+            }
+        })
+        .fold(0.0, f64::max);
+    if gap >= PI {
+        return Err(RveIssue::NotEnclosing { gap });
+    }
+    Ok(())
+}
+
+/// The integrals of eq. 22 along an RVE's boundary polygon, divided by its area.
+struct PolygonIntegrals {
+    /// V₀, the area of the reference polygon.
+    v0: f64,
+    /// V, the area of the current polygon.
+    v: f64,
+    /// ⟨**H**⟩, over the reference polygon.
+    h: DMat2,
+    /// ⟨**L**⟩, over the current polygon.
+    l: DMat2,
+    /// ⟨**κ**⟩, over the reference polygon.
+    kappa: DVec2,
+}
+
+impl PolygonIntegrals {
+    /// Integrates along the sorted polygon `poly` about the base particle `pb`; an issue if
+    /// either polygon has no area (relative to the RVE radius) or is inverted.
+    fn new(
+        poly: &[(f64, f64, u32)],
+        s: &Snapshot,
+        pb: &ParticleState,
+        radius: f64,
+    ) -> Result<Self, RveIssue> {
+        let m = poly.len();
         // Offsets from the base particle: reference D, current d, displacement u = d − D
         // (the base particle's own displacement drops out of a closed polygon's integral,
         // and taking it out first keeps the round-off relative to the RVE, not the specimen).
@@ -559,18 +630,45 @@ impl RveSet {
             kappa += 0.5 * (ra + rb) * n0;
             prev = next;
         }
-        let tiny = 1e-12 * self.radius * self.radius;
+        let tiny = 1e-12 * radius * radius;
         if !(v0 > tiny && v > tiny) {
             return Err(RveIssue::DegeneratePolygon {
                 reference_area: v0,
                 area: v,
             });
         }
-        let h = h * (1.0 / v0);
-        let l = l * (1.0 / v);
-        let kappa = kappa / v0;
+        Ok(Self {
+            v0,
+            v,
+            h: h * (1.0 / v0),
+            l: l * (1.0 / v),
+            kappa: kappa / v0,
+        })
+    }
+}
 
-        // Stresses (eqs. 21, 24, 25) over the boundary particles' current offsets.
+/// The sums over an RVE's boundary particles behind the stresses (eqs. 21, 24, 25), not
+/// yet divided by an area.
+struct BoundarySums {
+    /// Σ **f**ᵢ ⊗ **x**ᵢᴹ.
+    stress: DMat2,
+    /// Σ **f** ⊗ (**x**_c − **x**ᴹ), each outside force at its own point.
+    contact_stress: DMat2,
+    /// Σ mᵢ **x**ᵢᴹ.
+    couple: DVec2,
+    /// Σ (**x**ᵢᴹ × **f**ᵢ + mᵢ) **x**ᵢᴹ.
+    moment_stress: DVec2,
+    /// Σ **f**ᵢ.
+    net_force: DVec2,
+    /// Σ mᵢ.
+    boundary_moment: f64,
+    /// Σ (**x**ᵢᴹ × **f**ᵢ + mᵢ).
+    net_moment: f64,
+}
+
+impl BoundarySums {
+    /// Sums over `boundary` at the particles' current offsets from the base particle `pb`.
+    fn new(boundary: &[Boundary], s: &Snapshot, pb: &ParticleState) -> Self {
         let mut stress = DMat2::ZERO;
         let mut couple = DVec2::ZERO;
         let mut moment_stress = DVec2::ZERO;
@@ -578,7 +676,7 @@ impl RveSet {
         let mut boundary_moment = 0.0;
         let mut net_moment = 0.0;
         let mut contact_stress = DMat2::ZERO;
-        for b in &scratch.boundary {
+        for b in boundary {
             let x = s.particles[b.particle as usize].position - pb.position;
             stress += outer(b.force, x);
             contact_stress += b.first_moment;
@@ -589,29 +687,14 @@ impl RveSet {
             boundary_moment += b.moment;
             net_moment += total;
         }
-        let inv = 1.0 / (v * s.thickness);
-        let member_area: f64 = self
-            .members(k)
-            .iter()
-            .map(|&i| 0.25 * PI * s.particles[i as usize].diameter.powi(2))
-            .sum();
-        Ok(Averages {
-            reference_volume: v0,
-            volume: v,
-            polygon_len: m,
-            member_area,
-            stress: stress * inv,
-            contact_stress: contact_stress * (1.0 / (member_area * s.thickness)),
-            couple_stress: couple * inv,
-            moment_stress: moment_stress * inv,
+        Self {
+            stress,
+            contact_stress,
+            couple,
+            moment_stress,
             net_force,
             boundary_moment,
             net_moment,
-            strain: (h + h.transpose()) * 0.5,
-            displacement_gradient: h,
-            velocity_gradient: l,
-            curvature: kappa,
-            mean_rotation,
-        })
+        }
     }
 }

@@ -170,69 +170,14 @@ pub(crate) fn fit(
     }
     // Householder QR of the m × p design matrix A (column-major in `scratch`), applied to
     // the two right-hand sides B (m × 2) stored after it.
-    let cols = p + 2;
-    scratch.clear();
-    scratch.resize(m * cols, 0.0);
     let inv = 1.0 / scale;
-    let mut row = [0.0; 9];
-    for (r, &(d0, d)) in pairs.iter().enumerate() {
-        monomials(d0 * inv, p, &mut row);
-        for (c, v) in row[..p].iter().enumerate() {
-            scratch[c * m + r] = *v;
-        }
-        // The right-hand side is scaled too, so that all numbers are of order one.
-        scratch[p * m + r] = d.x * inv;
-        scratch[(p + 1) * m + r] = d.y * inv;
-    }
-    let col_norm_max = (0..p)
-        .map(|c| {
-            scratch[c * m..(c + 1) * m]
-                .iter()
-                .map(|v| v * v)
-                .sum::<f64>()
-        })
-        .fold(0.0, f64::max)
-        .sqrt();
-    let mut diag = [0.0; 9];
-    for k in 0..p {
-        let col = &scratch[k * m..(k + 1) * m];
-        let norm = col[k..].iter().map(|v| v * v).sum::<f64>().sqrt();
-        if norm <= 1e-10 * col_norm_max {
-            return Err(RveIssue::RankDeficient { order });
-        }
-        let alpha = if col[k] > 0.0 { -norm } else { norm };
-        // v = x − α e₁ (rows k..m), kept in place of the column.
-        scratch[k * m + k] -= alpha;
-        let vnorm2: f64 = scratch[k * m + k..(k + 1) * m].iter().map(|v| v * v).sum();
-        diag[k] = alpha;
-        if vnorm2 == 0.0 {
-            continue;
-        }
-        for c in k + 1..cols {
-            let dot: f64 = (k..m)
-                .map(|r| scratch[k * m + r] * scratch[c * m + r])
-                .sum();
-            let s = 2.0 * dot / vnorm2;
-            for r in k..m {
-                scratch[c * m + r] -= s * scratch[k * m + r];
-            }
-        }
-    }
-    // Back substitution R c = Qᵀ b for both components.
-    let mut coef = [[0.0; 9]; 2];
-    for (comp, coef) in coef.iter_mut().enumerate() {
-        let b = (p + comp) * m;
-        for k in (0..p).rev() {
-            let mut s = scratch[b + k];
-            for (c, cc) in coef.iter().enumerate().take(p).skip(k + 1) {
-                s -= scratch[c * m + k] * cc;
-            }
-            coef[k] = s / diag[k];
-        }
-    }
+    design_matrix(pairs, p, inv, scratch);
+    let diag = householder(scratch, m, p).ok_or(RveIssue::RankDeficient { order })?;
+    let coef = back_substitution(scratch, m, p, &diag);
     // Residuals, in the scaled variables, then back to lengths.
     let mut sum2 = 0.0;
     let mut max2: f64 = 0.0;
+    let mut row = [0.0; 9];
     for &(d0, d) in pairs {
         monomials(d0 * inv, p, &mut row);
         let model = DVec2::new(
@@ -243,6 +188,96 @@ pub(crate) fn fit(
         sum2 += w2;
         max2 = max2.max(w2);
     }
+    let (f, g, k) = unscaled_gradients(&coef, p, inv, scale);
+    Ok(GradientFit {
+        order,
+        f,
+        g,
+        k,
+        residual_rms: (sum2 / m as f64).sqrt() * scale,
+        residual_max: max2.sqrt() * scale,
+        points: m,
+    })
+}
+
+/// Writes the m × p design matrix of the monomials of the scaled reference offsets and,
+/// after it, the two columns of the scaled current offsets, column-major into `a`.
+fn design_matrix(pairs: &[(DVec2, DVec2)], p: usize, inv: f64, a: &mut Vec<f64>) {
+    let m = pairs.len();
+    a.clear();
+    a.resize(m * (p + 2), 0.0);
+    let mut row = [0.0; 9];
+    for (r, &(d0, d)) in pairs.iter().enumerate() {
+        monomials(d0 * inv, p, &mut row);
+        for (c, v) in row[..p].iter().enumerate() {
+            a[c * m + r] = *v;
+        }
+        // The right-hand side is scaled too, so that all numbers are of order one.
+        a[p * m + r] = d.x * inv;
+        a[(p + 1) * m + r] = d.y * inv;
+    }
+}
+
+/// Householder QR in place of the first `p` of the `p + 2` columns of the m-row,
+/// column-major `a`, the reflections applied to the last two: R above the diagonal, Qᵀb
+/// in the last columns. Returns R's diagonal, or `None` if a column is (relative to the
+/// largest) zero, so the monomials are not determined.
+fn householder(a: &mut [f64], m: usize, p: usize) -> Option<[f64; 9]> {
+    let cols = p + 2;
+    let col_norm_max = (0..p)
+        .map(|c| a[c * m..(c + 1) * m].iter().map(|v| v * v).sum::<f64>())
+        .fold(0.0, f64::max)
+        .sqrt();
+    let mut diag = [0.0; 9];
+    for k in 0..p {
+        let col = &a[k * m..(k + 1) * m];
+        let norm = col[k..].iter().map(|v| v * v).sum::<f64>().sqrt();
+        if norm <= 1e-10 * col_norm_max {
+            return None;
+        }
+        let alpha = if col[k] > 0.0 { -norm } else { norm };
+        // v = x − α e₁ (rows k..m), kept in place of the column.
+        a[k * m + k] -= alpha;
+        let vnorm2: f64 = a[k * m + k..(k + 1) * m].iter().map(|v| v * v).sum();
+        diag[k] = alpha;
+        if vnorm2 == 0.0 {
+            continue;
+        }
+        for c in k + 1..cols {
+            let dot: f64 = (k..m).map(|r| a[k * m + r] * a[c * m + r]).sum();
+            let s = 2.0 * dot / vnorm2;
+            for r in k..m {
+                a[c * m + r] -= s * a[k * m + r];
+            }
+        }
+    }
+    Some(diag)
+}
+
+/// Back substitution R c = Qᵀ b for both components, from the factorized `a` of
+/// [`householder`] and its diagonal.
+fn back_substitution(a: &[f64], m: usize, p: usize, diag: &[f64; 9]) -> [[f64; 9]; 2] {
+    let mut coef = [[0.0; 9]; 2];
+    for (comp, coef) in coef.iter_mut().enumerate() {
+        let b = (p + comp) * m;
+        for k in (0..p).rev() {
+            let mut s = a[b + k];
+            for (c, cc) in coef.iter().enumerate().take(p).skip(k + 1) {
+                s -= a[c * m + k] * cc;
+            }
+            coef[k] = s / diag[k];
+        }
+    }
+    coef
+}
+
+/// F, G and K from the coefficients of the scaled fit (zero for orders not fitted).
+fn unscaled_gradients(
+    coef: &[[f64; 9]; 2],
+    p: usize,
+    inv: f64,
+    scale: f64,
+) -> (DMat2, [DMat2; 2], [[f64; 4]; 2]) {
     let (s1, s2, s3) = (inv, inv * inv, inv * inv * inv);
     let f = DMat2::from_cols(
         DVec2::new(coef[0][0], coef[1][0]) * (s1 * scale),
@@ -265,13 +300,5 @@ pub(crate) fn fit(
             k[a] = [c[5] * t, c[6] * t / 3.0, c[7] * t / 3.0, c[8] * t];
         }
     }
-    Ok(GradientFit {
-        order,
-        f,
-        g,
-        k,
-        residual_rms: (sum2 / m as f64).sqrt() * scale,
-        residual_max: max2.sqrt() * scale,
-        points: m,
-    })
+    (f, g, k)
 }

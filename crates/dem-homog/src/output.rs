@@ -206,95 +206,149 @@ impl Field {
     /// assert!(text.contains("TENSORS stress double"));
     /// ```
     pub fn write_vtk(&self, mut w: impl Write) -> io::Result<usize> {
-        let complete: Vec<(&RveRecord, &Averages, Option<&GradientFit>)> = self
-            .records
-            .iter()
-            .filter_map(|r| {
-                let a = r.averages.as_ref().ok()?;
-                match &r.gradient {
-                    None => Some((r, a, None)),
-                    Some(Ok(f)) => Some((r, a, Some(f))),
-                    Some(Err(_)) => None,
-                }
-            })
-            .collect();
+        let complete: Vec<VtkPoint<'_>> = self.records.iter().filter_map(VtkPoint::of).collect();
         // Either every written record has a fit or none has.
-        let with_fit = complete.first().is_some_and(|c| c.2.is_some());
+        let with_fit = complete.first().is_some_and(|c| c.fit.is_some());
         let n = complete.len();
         writeln!(w, "# vtk DataFile Version 3.0")?;
         writeln!(w, "dem-homog RVE{} field at t = {:e}", self.size, self.time)?;
         writeln!(w, "ASCII")?;
         writeln!(w, "DATASET POLYDATA")?;
         writeln!(w, "POINTS {n} double")?;
-        for (r, _, _) in &complete {
-            writeln!(w, "{:e} {:e} 0", r.position.x, r.position.y)?;
+        for c in &complete {
+            writeln!(w, "{:e} {:e} 0", c.record.position.x, c.record.position.y)?;
         }
         writeln!(w, "VERTICES {n} {}", 2 * n)?;
         for i in 0..n {
             writeln!(w, "1 {i}")?;
         }
         writeln!(w, "POINT_DATA {n}")?;
-        let scalar_int = |w: &mut dyn Write, name: &str, f: &dyn Fn(&RveRecord) -> usize| {
-            writeln!(w, "SCALARS {name} int 1\nLOOKUP_TABLE default")?;
-            for (r, _, _) in &complete {
-                writeln!(w, "{}", f(r))?;
-            }
-            io::Result::Ok(())
-        };
-        scalar_int(&mut w, "base", &|r| r.base)?;
-        scalar_int(&mut w, "members", &|r| r.members)?;
-        scalar_int(&mut w, "boundary", &|r| r.boundary_particles)?;
-        let scalar = |w: &mut dyn Write, name: &str, f: &dyn Fn(&Averages) -> f64| {
-            writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
-            for (_, a, _) in &complete {
-                writeln!(w, "{:e}", f(a))?;
-            }
-            io::Result::Ok(())
-        };
-        scalar(&mut w, "volume", &|a| a.volume)?;
-        scalar(&mut w, "mean_stress", &|a| a.mean_stress())?;
-        scalar(&mut w, "stress_skew", &|a| a.stress_skew())?;
-        scalar(&mut w, "mean_rotation", &|a| a.mean_rotation)?;
-        let vector = |w: &mut dyn Write, name: &str, f: &dyn Fn(&RveRecord, &Averages) -> DVec2| {
-            writeln!(w, "VECTORS {name} double")?;
-            for (r, a, _) in &complete {
-                let v = f(r, a);
-                writeln!(w, "{:e} {:e} 0", v.x, v.y)?;
-            }
-            io::Result::Ok(())
-        };
-        vector(&mut w, "displacement", &|r, _| {
-            r.position - r.reference_position
-        })?;
-        vector(&mut w, "couple_stress", &|_, a| a.couple_stress)?;
-        vector(&mut w, "curvature", &|_, a| a.curvature)?;
-        let tensor = |w: &mut dyn Write,
-                      name: &str,
-                      zz: f64,
-                      m: &dyn Fn(&Averages, Option<&GradientFit>) -> DMat2| {
-            writeln!(w, "TENSORS {name} double")?;
-            for (_, a, f) in &complete {
-                let [xx, xy, yx, yy] = rows(m(a, *f));
-                writeln!(w, "{xx:e} {xy:e} 0\n{yx:e} {yy:e} 0\n0 0 {zz:e}")?;
-            }
-            io::Result::Ok(())
-        };
-        tensor(&mut w, "stress", 0.0, &|a, _| a.stress)?;
-        tensor(&mut w, "contact_stress", 0.0, &|a, _| a.contact_stress)?;
-        tensor(&mut w, "strain", 0.0, &|a, _| a.strain)?;
-        tensor(&mut w, "displacement_gradient", 0.0, &|a, _| {
-            a.displacement_gradient
-        })?;
-        tensor(&mut w, "velocity_gradient", 0.0, &|a, _| {
-            a.velocity_gradient
-        })?;
-        if with_fit {
-            tensor(&mut w, "F", 1.0, &|_, f| f.map_or(DMat2::IDENTITY, |f| f.f))?;
-            writeln!(w, "SCALARS fit_rms double 1\nLOOKUP_TABLE default")?;
-            for (_, _, f) in &complete {
-                writeln!(w, "{:e}", f.map_or(0.0, |f| f.residual_rms))?;
-            }
-        }
+        write_vtk_point_data(&mut w, &complete, with_fit)?;
         Ok(n)
     }
+}
+
+/// A record the VTK file shows: its averages, and its fit if one was requested.
+struct VtkPoint<'a> {
+    record: &'a RveRecord,
+    averages: &'a Averages,
+    fit: Option<&'a GradientFit>,
+}
+
+impl<'a> VtkPoint<'a> {
+    /// The point of `record`, unless a value it should have is missing.
+    fn of(record: &'a RveRecord) -> Option<Self> {
+        let averages = record.averages.as_ref().ok()?;
+        let fit = match &record.gradient {
+            None => None,
+            Some(Ok(f)) => Some(f),
+            Some(Err(_)) => return None,
+        };
+        Some(Self {
+            record,
+            averages,
+            fit,
+        })
+    }
+}
+
+/// The `POINT_DATA` sections of the VTK file: scalars, vectors and tensors per point, and
+/// the fit's when `with_fit`.
+fn write_vtk_point_data(
+    w: &mut dyn Write,
+    points: &[VtkPoint<'_>],
+    with_fit: bool,
+) -> io::Result<()> {
+    vtk_int_scalar(w, points, "base", &|p| p.record.base)?;
+    vtk_int_scalar(w, points, "members", &|p| p.record.members)?;
+    vtk_int_scalar(w, points, "boundary", &|p| p.record.boundary_particles)?;
+    vtk_scalar(w, points, "volume", &|p| p.averages.volume)?;
+    vtk_scalar(w, points, "mean_stress", &|p| p.averages.mean_stress())?;
+    vtk_scalar(w, points, "stress_skew", &|p| p.averages.stress_skew())?;
+    vtk_scalar(w, points, "mean_rotation", &|p| p.averages.mean_rotation)?;
+    vtk_vector(w, points, "displacement", &|p| {
+        p.record.position - p.record.reference_position
+    })?;
+    vtk_vector(w, points, "couple_stress", &|p| p.averages.couple_stress)?;
+    vtk_vector(w, points, "curvature", &|p| p.averages.curvature)?;
+    vtk_tensor(w, points, "stress", 0.0, &|p| p.averages.stress)?;
+    vtk_tensor(w, points, "contact_stress", 0.0, &|p| {
+        p.averages.contact_stress
+    })?;
+    vtk_tensor(w, points, "strain", 0.0, &|p| p.averages.strain)?;
+    vtk_tensor(w, points, "displacement_gradient", 0.0, &|p| {
+        p.averages.displacement_gradient
+    })?;
+    vtk_tensor(w, points, "velocity_gradient", 0.0, &|p| {
+        p.averages.velocity_gradient
+    })?;
+    if with_fit {
+        vtk_tensor(w, points, "F", 1.0, &|p| {
+            p.fit.map_or(DMat2::IDENTITY, |f| f.f)
+        })?;
+        vtk_scalar(w, points, "fit_rms", &|p| {
+            p.fit.map_or(0.0, |f| f.residual_rms)
+        })?;
+    }
+    Ok(())
+}
+
+/// A VTK section of integer scalars `f` of the points.
+fn vtk_int_scalar(
+    w: &mut dyn Write,
+    points: &[VtkPoint<'_>],
+    name: &str,
+    f: &dyn Fn(&VtkPoint<'_>) -> usize,
+) -> io::Result<()> {
+    writeln!(w, "SCALARS {name} int 1\nLOOKUP_TABLE default")?;
+    for p in points {
+        writeln!(w, "{}", f(p))?;
+    }
+    Ok(())
+}
+
+/// A VTK section of scalars `f` of the points.
+fn vtk_scalar(
+    w: &mut dyn Write,
+    points: &[VtkPoint<'_>],
+    name: &str,
+    f: &dyn Fn(&VtkPoint<'_>) -> f64,
+) -> io::Result<()> {
+    writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
+    for p in points {
+        writeln!(w, "{:e}", f(p))?;
+    }
+    Ok(())
+}
+
+/// A VTK section of in-plane vectors `f` of the points (z = 0).
+fn vtk_vector(
+    w: &mut dyn Write,
+    points: &[VtkPoint<'_>],
+    name: &str,
+    f: &dyn Fn(&VtkPoint<'_>) -> DVec2,
+) -> io::Result<()> {
+    writeln!(w, "VECTORS {name} double")?;
+    for p in points {
+        let v = f(p);
+        writeln!(w, "{:e} {:e} 0", v.x, v.y)?;
+    }
+    Ok(())
+}
+
+/// A VTK section of 3 × 3 tensors: the in-plane block `m` of the points, zeros out of
+/// plane but `zz`.
+fn vtk_tensor(
+    w: &mut dyn Write,
+    points: &[VtkPoint<'_>],
+    name: &str,
+    zz: f64,
+    m: &dyn Fn(&VtkPoint<'_>) -> DMat2,
+) -> io::Result<()> {
+    writeln!(w, "TENSORS {name} double")?;
+    for p in points {
+        let [xx, xy, yx, yy] = rows(m(p));
+        writeln!(w, "{xx:e} {xy:e} 0\n{yx:e} {yy:e} 0\n0 0 {zz:e}")?;
+    }
+    Ok(())
 }

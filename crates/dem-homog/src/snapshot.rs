@@ -233,8 +233,52 @@ impl Default for Snapshot {
     }
 }
 
+/// Whether both components of `v` are finite.
 fn finite2(v: DVec2) -> bool {
     v.x.is_finite() && v.y.is_finite()
+}
+
+/// The error for a number that is not finite: `field` of entry `entry` of `list`.
+fn non_finite(list: &'static str, entry: usize, field: &'static str) -> HomogError {
+    HomogError::NonFinite { list, entry, field }
+}
+
+/// Checks that entry `entry` of `list` refers to one of the `n` particles.
+fn check_index(
+    list: &'static str,
+    entry: usize,
+    particle: u32,
+    n: usize,
+) -> Result<(), HomogError> {
+    if particle as usize >= n {
+        Err(HomogError::IndexOutOfRange {
+            list,
+            entry,
+            particle,
+            count: n,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+/// Checks that entry `entry` of `list` joins two distinct ones of the `n` particles.
+fn check_pair(
+    list: &'static str,
+    entry: usize,
+    [i, j]: [u32; 2],
+    n: usize,
+) -> Result<(), HomogError> {
+    check_index(list, entry, i, n)?;
+    check_index(list, entry, j, n)?;
+    if i == j {
+        return Err(HomogError::SelfInteraction {
+            list,
+            entry,
+            particle: i,
+        });
+    }
+    Ok(())
 }
 
 impl Snapshot {
@@ -283,12 +327,16 @@ impl Snapshot {
     ///     list: "bonds", entry: 0, particle: 5, count: 2 }));
     /// ```
     pub fn validate(&self) -> Result<(), HomogError> {
-        let n = self.particles.len();
-        if n == 0 {
+        if self.particles.is_empty() {
             return Err(HomogError::EmptySnapshot);
         }
         InvalidValue::positive("Snapshot", "thickness", self.thickness)?;
-        let nf = |list, entry, field| HomogError::NonFinite { list, entry, field };
+        self.validate_particles()?;
+        self.validate_interactions()
+    }
+
+    /// Checks every particle: finite numbers and a positive diameter.
+    fn validate_particles(&self) -> Result<(), HomogError> {
         for (i, p) in self.particles.iter().enumerate() {
             let checks = [
                 (finite2(p.position), "position"),
@@ -299,7 +347,7 @@ impl Snapshot {
                 (p.reference_angle.is_finite(), "reference_angle"),
             ];
             if let Some((_, field)) = checks.iter().find(|(ok, _)| !ok) {
-                return Err(nf("particles", i, field));
+                return Err(non_finite("particles", i, field));
             }
             if !(p.diameter.is_finite() && p.diameter > 0.0) {
                 return Err(HomogError::InvalidDiameter {
@@ -308,55 +356,38 @@ impl Snapshot {
                 });
             }
         }
-        let check_index = |list, entry, particle: u32| {
-            if particle as usize >= n {
-                Err(HomogError::IndexOutOfRange {
-                    list,
-                    entry,
-                    particle,
-                    count: n,
-                })
-            } else {
-                Ok(())
-            }
-        };
-        let check_pair = |list, entry, [i, j]: [u32; 2]| {
-            check_index(list, entry, i)?;
-            check_index(list, entry, j)?;
-            if i == j {
-                return Err(HomogError::SelfInteraction {
-                    list,
-                    entry,
-                    particle: i,
-                });
-            }
-            Ok(())
-        };
+        Ok(())
+    }
+
+    /// Checks the contacts, bonds and external forces, in this order: particles in range
+    /// and distinct, finite numbers.
+    fn validate_interactions(&self) -> Result<(), HomogError> {
+        let n = self.particles.len();
         for (e, c) in self.contacts.iter().enumerate() {
-            check_pair("contacts", e, c.pair)?;
+            check_pair("contacts", e, c.pair, n)?;
             if !finite2(c.point) {
-                return Err(nf("contacts", e, "point"));
+                return Err(non_finite("contacts", e, "point"));
             }
             if !finite2(c.force_on_j) {
-                return Err(nf("contacts", e, "force_on_j"));
+                return Err(non_finite("contacts", e, "force_on_j"));
             }
         }
         for (e, b) in self.bonds.iter().enumerate() {
-            check_pair("bonds", e, b.pair)?;
+            check_pair("bonds", e, b.pair, n)?;
             if !finite2(b.force_on_j) {
-                return Err(nf("bonds", e, "force_on_j"));
+                return Err(non_finite("bonds", e, "force_on_j"));
             }
             if !(b.torque[0].is_finite() && b.torque[1].is_finite()) {
-                return Err(nf("bonds", e, "torque"));
+                return Err(non_finite("bonds", e, "torque"));
             }
         }
         for (e, x) in self.external.iter().enumerate() {
-            check_index("external", e, x.particle)?;
+            check_index("external", e, x.particle, n)?;
             if !finite2(x.point) {
-                return Err(nf("external", e, "point"));
+                return Err(non_finite("external", e, "point"));
             }
             if !finite2(x.force) {
-                return Err(nf("external", e, "force"));
+                return Err(non_finite("external", e, "force"));
             }
         }
         Ok(())
