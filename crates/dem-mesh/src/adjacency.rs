@@ -120,8 +120,16 @@ pub(crate) fn shared_edges(polys: &[Vec<DVec2>], scale: f64, max_gap: f64) -> Ve
 
 /// The common segment of the boundaries of two counter-clockwise polygons, if any.
 fn shared_edge(p: &[DVec2], q: &[DVec2], tol: f64, max_gap: f64) -> Option<SharedEdge> {
-    // Overlapping parts of antiparallel edge pairs: (start, end, gap), in p's direction.
-    let mut parts: Vec<(DVec2, DVec2, f64)> = Vec::new();
+    join_collinear(&facing_parts(p, q, tol, max_gap), tol)
+}
+
+/// The part of an edge of one polygon that an antiparallel edge of the other faces: its
+/// ends, in the first polygon's direction, and the faces' gap.
+type Part = (DVec2, DVec2, f64);
+
+/// The overlapping parts of the antiparallel edge pairs of `p` and `q`, in p's direction.
+fn facing_parts(p: &[DVec2], q: &[DVec2], tol: f64, max_gap: f64) -> Vec<Part> {
+    let mut parts = Vec::new();
     let (n, m) = (p.len(), q.len());
     for s in 0..n {
         let (a, b) = (p[s], p[(s + 1) % n]);
@@ -131,50 +139,93 @@ fn shared_edge(p: &[DVec2], q: &[DVec2], tol: f64, max_gap: f64) -> Option<Share
             continue;
         }
         let u = e / len;
-        let out_n = DVec2::new(u.y, -u.x);
+        let edge = Edge {
+            a,
+            b,
+            e,
+            len,
+            u,
+            out_n: DVec2::new(u.y, -u.x),
+        };
         for t in 0..m {
-            let (c, d) = (q[t], q[(t + 1) % m]);
-            if u.dot(d - c) >= 0.0 {
-                continue;
-            }
-            let hc = out_n.dot(c - a);
-            let hd = out_n.dot(d - a);
-            if hc < -tol || hd < -tol || hc > max_gap + tol || hd > max_gap + tol {
-                continue;
-            }
-            if (hc - hd).abs() > tol {
-                continue;
-            }
-            let (tc, td) = (u.dot(c - a), u.dot(d - a));
-            let lo = tc.min(td).max(0.0);
-            let hi = tc.max(td).min(len);
-            if hi - lo <= tol {
-                continue;
-            }
-            let gap = if max_gap > 0.0 {
-                (0.5 * (hc + hd)).max(0.0)
-            } else {
-                0.0
-            };
-            let at = |x: f64| -> DVec2 {
-                let base = if x <= 0.0 {
-                    a
-                } else if x >= len {
-                    b
-                } else {
-                    a + e * (x / len)
-                };
-                if gap > 0.0 {
-                    base + out_n * (0.5 * gap)
-                } else {
-                    base
-                }
-            };
-            parts.push((at(lo), at(hi), gap));
+            parts.extend(edge.facing(q[t], q[(t + 1) % m], tol, max_gap));
         }
     }
-    // The longest part fixes the line; collinear parts on it (one segment split by
-    // collinear vertices) are joined to it.
+    parts
+}
+
+/// An edge a → b of a counter-clockwise polygon.
+struct Edge {
+    a: DVec2,
+    b: DVec2,
+    /// b − a.
+    e: DVec2,
+    /// |b − a|.
+    len: f64,
+    /// The unit direction.
+    u: DVec2,
+    /// The outward unit normal.
+    out_n: DVec2,
+}
+
+impl Edge {
+    /// The part of this edge that the edge c → d of the other polygon faces: c → d runs the
+    /// other way, lies parallel within `tol` at a distance of at most `max_gap` (+ `tol`)
+    /// outside, and the overlap of the projections is longer than `tol`. With a gap the
+    /// part lies on the mid-line between the faces.
+    fn facing(&self, c: DVec2, d: DVec2, tol: f64, max_gap: f64) -> Option<Part> {
+        let Self {
+            a,
+            b,
+            e,
+            len,
+            u,
+            out_n,
+        } = *self;
+        if u.dot(d - c) >= 0.0 {
+            return None;
+        }
+        let hc = out_n.dot(c - a);
+        let hd = out_n.dot(d - a);
+        if hc < -tol || hd < -tol || hc > max_gap + tol || hd > max_gap + tol {
+            return None;
+        }
+        if (hc - hd).abs() > tol {
+            return None;
+        }
+        let (tc, td) = (u.dot(c - a), u.dot(d - a));
+        let lo = tc.min(td).max(0.0);
+        let hi = tc.max(td).min(len);
+        if hi - lo <= tol {
+            return None;
+        }
+        let gap = if max_gap > 0.0 {
+            (0.5 * (hc + hd)).max(0.0)
+        } else {
+            0.0
+        };
+        let at = |x: f64| -> DVec2 {
+            let base = if x <= 0.0 {
+                a
+            } else if x >= len {
+                b
+            } else {
+                a + e * (x / len)
+            };
+            if gap > 0.0 {
+                base + out_n * (0.5 * gap)
+            } else {
+                base
+            }
+        };
+        Some((at(lo), at(hi), gap))
+    }
+}
+
+/// The shared edge from the facing `parts`: the longest part fixes the line; collinear
+/// parts on it (one segment split by collinear vertices) are joined to it. `None` without
+/// parts or if the result is not longer than `tol`.
+fn join_collinear(parts: &[Part], tol: f64) -> Option<SharedEdge> {
     let &(r0, r1, gap) = parts.iter().max_by(|x, y| {
         (x.1 - x.0)
             .length_squared()
@@ -184,7 +235,7 @@ fn shared_edge(p: &[DVec2], q: &[DVec2], tol: f64, max_gap: f64) -> Option<Share
     let off = |x: DVec2| cross(u, x - r0).abs();
     let (mut lo, mut hi) = (0.0, u.dot(r1 - r0));
     let (mut p_lo, mut p_hi) = (r0, r1);
-    for &(p0, p1, _) in &parts {
+    for &(p0, p1, _) in parts {
         if off(p0) > tol || off(p1) > tol {
             continue;
         }
