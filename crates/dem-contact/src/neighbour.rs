@@ -625,7 +625,6 @@ impl NeighbourList {
 
     /// The rebuild proper. Inputs are validated (finite, same length, fit in `u32`).
     fn build(&mut self, centres: &[DVec2], radii: &[f64]) {
-        let n = centres.len();
         self.ref_centres.clear();
         self.ref_centres.extend_from_slice(centres);
         self.ref_radii.clear();
@@ -634,13 +633,21 @@ impl NeighbourList {
         self.built = true;
         self.rebuild_count += 1;
         self.active = 0;
-        if n == 0 {
+        if centres.is_empty() {
             return;
         }
+        let (stats, classes) = self.classify(centres, radii);
+        self.shape_grids(&stats[..classes]);
+        self.bin(centres);
+        self.collect_pairs(centres, radii);
+    }
 
-        // 1. Size class of each particle, and per-class count, bounding box and largest radius.
+    /// Phase 1 of a rebuild: the size class of each particle (into `particle_grid`), and
+    /// per class the count, bounding box and largest radius. Returns the statistics and
+    /// the number of classes.
+    fn classify(&mut self, centres: &[DVec2], radii: &[f64]) -> ([ClassStats; MAX_LEVELS], usize) {
         self.particle_grid.clear();
-        self.particle_grid.resize(n, 0);
+        self.particle_grid.resize(centres.len(), 0);
         let mut stats = [ClassStats::EMPTY; MAX_LEVELS];
         let classes = match self.levels {
             Levels::Single => {
@@ -650,7 +657,7 @@ impl NeighbourList {
                     s.hi = s.hi.max(c);
                     s.r_max = s.r_max.max(r);
                 }
-                s.count = n;
+                s.count = centres.len();
                 1
             }
             Levels::Multi { ratio, max_levels } => {
@@ -679,10 +686,14 @@ impl NeighbourList {
                 max_levels
             }
         };
+        (stats, classes)
+    }
 
-        // 2. One grid per non-empty class, coarse to fine; map classes to grids.
+    /// Phase 2 of a rebuild: one grid per non-empty class of `stats`, coarse to fine; maps
+    /// each particle's class in `particle_grid` to its grid.
+    fn shape_grids(&mut self, stats: &[ClassStats]) {
         let mut grid_of_class = [0_u8; MAX_LEVELS];
-        for (k, s) in stats[..classes].iter().enumerate() {
+        for (k, s) in stats.iter().enumerate() {
             if s.count == 0 {
                 continue;
             }
@@ -696,11 +707,13 @@ impl NeighbourList {
         for g in &mut self.particle_grid {
             *g = grid_of_class[*g as usize];
         }
+    }
 
-        // 3. Counting sort into the cells (CSR). Filling in ascending particle order keeps each
-        //    cell's particles ascending.
+    /// Phase 3 of a rebuild: counting sort of the particles into the cells of their grids
+    /// (CSR). Filling in ascending particle order keeps each cell's particles ascending.
+    fn bin(&mut self, centres: &[DVec2]) {
         self.particle_cell.clear();
-        self.particle_cell.resize(n, 0);
+        self.particle_cell.resize(centres.len(), 0);
         for ((&c, &g), cell) in centres
             .iter()
             .zip(&self.particle_grid)
@@ -734,8 +747,11 @@ impl NeighbourList {
             grid.cell_start.copy_within(..cells, 1);
             grid.cell_start[0] = 0;
         }
+    }
 
-        // 4. Pairs: for each i, the partners j > i within reach in every grid, sorted.
+    /// Phase 4 of a rebuild: the pairs. For each i, the partners j > i within reach in
+    /// every grid, sorted.
+    fn collect_pairs(&mut self, centres: &[DVec2], radii: &[f64]) {
         let skin = self.skin;
         let grids = &self.grids[..self.active];
         for (i, (&ci, &ri)) in centres.iter().zip(radii).enumerate() {
