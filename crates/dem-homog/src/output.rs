@@ -1,5 +1,6 @@
 //! Field output per base particle: CSV and legacy VTK, for colour maps (Figs. 17 and 21).
 
+use std::fmt;
 use std::io::{self, Write};
 
 use glam::{DMat2, DVec2};
@@ -259,96 +260,87 @@ fn write_vtk_point_data(
     points: &[VtkPoint<'_>],
     with_fit: bool,
 ) -> io::Result<()> {
-    vtk_int_scalar(w, points, "base", &|p| p.record.base)?;
-    vtk_int_scalar(w, points, "members", &|p| p.record.members)?;
-    vtk_int_scalar(w, points, "boundary", &|p| p.record.boundary_particles)?;
-    vtk_scalar(w, points, "volume", &|p| p.averages.volume)?;
-    vtk_scalar(w, points, "mean_stress", &|p| p.averages.mean_stress())?;
-    vtk_scalar(w, points, "stress_skew", &|p| p.averages.stress_skew())?;
-    vtk_scalar(w, points, "mean_rotation", &|p| p.averages.mean_rotation)?;
-    vtk_vector(w, points, "displacement", &|p| {
+    let mut s = VtkSections { w, points };
+    s.int_scalar("base", |p| p.record.base)?;
+    s.int_scalar("members", |p| p.record.members)?;
+    s.int_scalar("boundary", |p| p.record.boundary_particles)?;
+    s.scalar("volume", |p| p.averages.volume)?;
+    s.scalar("mean_stress", |p| p.averages.mean_stress())?;
+    s.scalar("stress_skew", |p| p.averages.stress_skew())?;
+    s.scalar("mean_rotation", |p| p.averages.mean_rotation)?;
+    s.vector("displacement", |p| {
         p.record.position - p.record.reference_position
     })?;
-    vtk_vector(w, points, "couple_stress", &|p| p.averages.couple_stress)?;
-    vtk_vector(w, points, "curvature", &|p| p.averages.curvature)?;
-    vtk_tensor(w, points, "stress", 0.0, &|p| p.averages.stress)?;
-    vtk_tensor(w, points, "contact_stress", 0.0, &|p| {
-        p.averages.contact_stress
-    })?;
-    vtk_tensor(w, points, "strain", 0.0, &|p| p.averages.strain)?;
-    vtk_tensor(w, points, "displacement_gradient", 0.0, &|p| {
+    s.vector("couple_stress", |p| p.averages.couple_stress)?;
+    s.vector("curvature", |p| p.averages.curvature)?;
+    s.tensor("stress", 0.0, |p| p.averages.stress)?;
+    s.tensor("contact_stress", 0.0, |p| p.averages.contact_stress)?;
+    s.tensor("strain", 0.0, |p| p.averages.strain)?;
+    s.tensor("displacement_gradient", 0.0, |p| {
         p.averages.displacement_gradient
     })?;
-    vtk_tensor(w, points, "velocity_gradient", 0.0, &|p| {
-        p.averages.velocity_gradient
-    })?;
+    s.tensor("velocity_gradient", 0.0, |p| p.averages.velocity_gradient)?;
     if with_fit {
-        vtk_tensor(w, points, "F", 1.0, &|p| {
-            p.fit.map_or(DMat2::IDENTITY, |f| f.f)
-        })?;
-        vtk_scalar(w, points, "fit_rms", &|p| {
-            p.fit.map_or(0.0, |f| f.residual_rms)
-        })?;
+        s.tensor("F", 1.0, |p| p.fit.map_or(DMat2::IDENTITY, |f| f.f))?;
+        s.scalar("fit_rms", |p| p.fit.map_or(0.0, |f| f.residual_rms))?;
     }
     Ok(())
 }
 
-/// A VTK section of integer scalars `f` of the points.
-fn vtk_int_scalar(
-    w: &mut dyn Write,
-    points: &[VtkPoint<'_>],
-    name: &str,
-    f: &dyn Fn(&VtkPoint<'_>) -> usize,
-) -> io::Result<()> {
-    writeln!(w, "SCALARS {name} int 1\nLOOKUP_TABLE default")?;
-    for p in points {
-        writeln!(w, "{}", f(p))?;
-    }
-    Ok(())
+/// Writes point-data sections of a VTK file: a header, then one value per point.
+struct VtkSections<'w, 'p> {
+    w: &'w mut dyn Write,
+    points: &'p [VtkPoint<'p>],
 }
 
-/// A VTK section of scalars `f` of the points.
-fn vtk_scalar(
-    w: &mut dyn Write,
-    points: &[VtkPoint<'_>],
-    name: &str,
-    f: &dyn Fn(&VtkPoint<'_>) -> f64,
-) -> io::Result<()> {
-    writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
-    for p in points {
-        writeln!(w, "{:e}", f(p))?;
+impl VtkSections<'_, '_> {
+    /// A section: its `header`, then `line` for every point.
+    fn section(
+        &mut self,
+        header: fmt::Arguments<'_>,
+        line: impl Fn(&mut dyn Write, &VtkPoint<'_>) -> io::Result<()>,
+    ) -> io::Result<()> {
+        writeln!(self.w, "{header}")?;
+        for p in self.points {
+            line(&mut *self.w, p)?;
+        }
+        Ok(())
     }
-    Ok(())
-}
 
-/// A VTK section of in-plane vectors `f` of the points (z = 0).
-fn vtk_vector(
-    w: &mut dyn Write,
-    points: &[VtkPoint<'_>],
-    name: &str,
-    f: &dyn Fn(&VtkPoint<'_>) -> DVec2,
-) -> io::Result<()> {
-    writeln!(w, "VECTORS {name} double")?;
-    for p in points {
-        let v = f(p);
-        writeln!(w, "{:e} {:e} 0", v.x, v.y)?;
+    /// Integer scalars `f` of the points.
+    fn int_scalar(&mut self, name: &str, f: impl Fn(&VtkPoint<'_>) -> usize) -> io::Result<()> {
+        self.section(
+            format_args!("SCALARS {name} int 1\nLOOKUP_TABLE default"),
+            |w, p| writeln!(w, "{}", f(p)),
+        )
     }
-    Ok(())
-}
 
-/// A VTK section of 3 × 3 tensors: the in-plane block `m` of the points, zeros out of
-/// plane but `zz`.
-fn vtk_tensor(
-    w: &mut dyn Write,
-    points: &[VtkPoint<'_>],
-    name: &str,
-    zz: f64,
-    m: &dyn Fn(&VtkPoint<'_>) -> DMat2,
-) -> io::Result<()> {
-    writeln!(w, "TENSORS {name} double")?;
-    for p in points {
-        let [xx, xy, yx, yy] = rows(m(p));
-        writeln!(w, "{xx:e} {xy:e} 0\n{yx:e} {yy:e} 0\n0 0 {zz:e}")?;
+    /// Scalars `f` of the points.
+    fn scalar(&mut self, name: &str, f: impl Fn(&VtkPoint<'_>) -> f64) -> io::Result<()> {
+        self.section(
+            format_args!("SCALARS {name} double 1\nLOOKUP_TABLE default"),
+            |w, p| writeln!(w, "{:e}", f(p)),
+        )
     }
-    Ok(())
+
+    /// In-plane vectors `f` of the points (z = 0).
+    fn vector(&mut self, name: &str, f: impl Fn(&VtkPoint<'_>) -> DVec2) -> io::Result<()> {
+        self.section(format_args!("VECTORS {name} double"), |w, p| {
+            let v = f(p);
+            writeln!(w, "{:e} {:e} 0", v.x, v.y)
+        })
+    }
+
+    /// 3 × 3 tensors: the in-plane block `m` of the points, zeros out of plane but `zz`.
+    fn tensor(
+        &mut self,
+        name: &str,
+        zz: f64,
+        m: impl Fn(&VtkPoint<'_>) -> DMat2,
+    ) -> io::Result<()> {
+        self.section(format_args!("TENSORS {name} double"), |w, p| {
+            let [xx, xy, yx, yy] = rows(m(p));
+            writeln!(w, "{xx:e} {xy:e} 0\n{yx:e} {yy:e} 0\n0 0 {zz:e}")
+        })
+    }
 }
