@@ -257,7 +257,7 @@ impl Entry {
 
 /// Every interaction of `s` as (particle, entry), in the fixed order contacts, bonds,
 /// external forces; a contact or bond gives i's entry, then j's.
-fn entries(s: &Snapshot) -> impl Iterator<Item = (u32, Entry)> + '_ {
+fn interaction_entries(s: &Snapshot) -> impl Iterator<Item = (u32, Entry)> + '_ {
     let x = move |i: u32| s.particles[i as usize].position;
     let contacts = s.contacts.iter().flat_map(move |c| {
         let [i, j] = c.pair;
@@ -293,22 +293,19 @@ impl Buckets {
     fn new(s: &Snapshot) -> Self {
         let n = s.particles.len();
         let mut offsets = vec![0usize; n + 1];
-        for (i, _) in entries(s) {
+        for (i, _) in interaction_entries(s) {
             offsets[i as usize + 1] += 1;
         }
         for i in 0..n {
             offsets[i + 1] += offsets[i];
         }
         let mut fill = offsets.clone();
-        let mut entries_out = vec![Entry::EMPTY; offsets[n]];
-        for (i, e) in entries(s) {
-            entries_out[fill[i as usize]] = e;
+        let mut entries = vec![Entry::EMPTY; offsets[n]];
+        for (i, e) in interaction_entries(s) {
+            entries[fill[i as usize]] = e;
             fill[i as usize] += 1;
         }
-        Self {
-            offsets,
-            entries: entries_out,
-        }
+        Self { offsets, entries }
     }
 
     fn of(&self, i: u32) -> &[Entry] {
