@@ -1,5 +1,6 @@
 //! Field output per base particle: CSV and legacy VTK, for colour maps (Figs. 17 and 21).
 
+use std::fmt;
 use std::io::{self, Write};
 
 use glam::{DMat2, DVec2};
@@ -206,95 +207,140 @@ impl Field {
     /// assert!(text.contains("TENSORS stress double"));
     /// ```
     pub fn write_vtk(&self, mut w: impl Write) -> io::Result<usize> {
-        let complete: Vec<(&RveRecord, &Averages, Option<&GradientFit>)> = self
-            .records
-            .iter()
-            .filter_map(|r| {
-                let a = r.averages.as_ref().ok()?;
-                match &r.gradient {
-                    None => Some((r, a, None)),
-                    Some(Ok(f)) => Some((r, a, Some(f))),
-                    Some(Err(_)) => None,
-                }
-            })
-            .collect();
+        let complete: Vec<VtkPoint<'_>> = self.records.iter().filter_map(VtkPoint::of).collect();
         // Either every written record has a fit or none has.
-        let with_fit = complete.first().is_some_and(|c| c.2.is_some());
+        let with_fit = complete.first().is_some_and(|c| c.fit.is_some());
         let n = complete.len();
         writeln!(w, "# vtk DataFile Version 3.0")?;
         writeln!(w, "dem-homog RVE{} field at t = {:e}", self.size, self.time)?;
         writeln!(w, "ASCII")?;
         writeln!(w, "DATASET POLYDATA")?;
         writeln!(w, "POINTS {n} double")?;
-        for (r, _, _) in &complete {
-            writeln!(w, "{:e} {:e} 0", r.position.x, r.position.y)?;
+        for c in &complete {
+            writeln!(w, "{:e} {:e} 0", c.record.position.x, c.record.position.y)?;
         }
         writeln!(w, "VERTICES {n} {}", 2 * n)?;
         for i in 0..n {
             writeln!(w, "1 {i}")?;
         }
         writeln!(w, "POINT_DATA {n}")?;
-        let scalar_int = |w: &mut dyn Write, name: &str, f: &dyn Fn(&RveRecord) -> usize| {
-            writeln!(w, "SCALARS {name} int 1\nLOOKUP_TABLE default")?;
-            for (r, _, _) in &complete {
-                writeln!(w, "{}", f(r))?;
-            }
-            io::Result::Ok(())
-        };
-        scalar_int(&mut w, "base", &|r| r.base)?;
-        scalar_int(&mut w, "members", &|r| r.members)?;
-        scalar_int(&mut w, "boundary", &|r| r.boundary_particles)?;
-        let scalar = |w: &mut dyn Write, name: &str, f: &dyn Fn(&Averages) -> f64| {
-            writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
-            for (_, a, _) in &complete {
-                writeln!(w, "{:e}", f(a))?;
-            }
-            io::Result::Ok(())
-        };
-        scalar(&mut w, "volume", &|a| a.volume)?;
-        scalar(&mut w, "mean_stress", &|a| a.mean_stress())?;
-        scalar(&mut w, "stress_skew", &|a| a.stress_skew())?;
-        scalar(&mut w, "mean_rotation", &|a| a.mean_rotation)?;
-        let vector = |w: &mut dyn Write, name: &str, f: &dyn Fn(&RveRecord, &Averages) -> DVec2| {
-            writeln!(w, "VECTORS {name} double")?;
-            for (r, a, _) in &complete {
-                let v = f(r, a);
-                writeln!(w, "{:e} {:e} 0", v.x, v.y)?;
-            }
-            io::Result::Ok(())
-        };
-        vector(&mut w, "displacement", &|r, _| {
-            r.position - r.reference_position
-        })?;
-        vector(&mut w, "couple_stress", &|_, a| a.couple_stress)?;
-        vector(&mut w, "curvature", &|_, a| a.curvature)?;
-        let tensor = |w: &mut dyn Write,
-                      name: &str,
-                      zz: f64,
-                      m: &dyn Fn(&Averages, Option<&GradientFit>) -> DMat2| {
-            writeln!(w, "TENSORS {name} double")?;
-            for (_, a, f) in &complete {
-                let [xx, xy, yx, yy] = rows(m(a, *f));
-                writeln!(w, "{xx:e} {xy:e} 0\n{yx:e} {yy:e} 0\n0 0 {zz:e}")?;
-            }
-            io::Result::Ok(())
-        };
-        tensor(&mut w, "stress", 0.0, &|a, _| a.stress)?;
-        tensor(&mut w, "contact_stress", 0.0, &|a, _| a.contact_stress)?;
-        tensor(&mut w, "strain", 0.0, &|a, _| a.strain)?;
-        tensor(&mut w, "displacement_gradient", 0.0, &|a, _| {
-            a.displacement_gradient
-        })?;
-        tensor(&mut w, "velocity_gradient", 0.0, &|a, _| {
-            a.velocity_gradient
-        })?;
-        if with_fit {
-            tensor(&mut w, "F", 1.0, &|_, f| f.map_or(DMat2::IDENTITY, |f| f.f))?;
-            writeln!(w, "SCALARS fit_rms double 1\nLOOKUP_TABLE default")?;
-            for (_, _, f) in &complete {
-                writeln!(w, "{:e}", f.map_or(0.0, |f| f.residual_rms))?;
-            }
-        }
+        write_vtk_point_data(&mut w, &complete, with_fit)?;
         Ok(n)
+    }
+}
+
+/// A record the VTK file shows: its averages, and its fit if one was requested.
+struct VtkPoint<'a> {
+    record: &'a RveRecord,
+    averages: &'a Averages,
+    fit: Option<&'a GradientFit>,
+}
+
+impl<'a> VtkPoint<'a> {
+    /// The point of `record`, unless a value it should have is missing.
+    fn of(record: &'a RveRecord) -> Option<Self> {
+        let averages = record.averages.as_ref().ok()?;
+        let fit = match &record.gradient {
+            None => None,
+            Some(Ok(f)) => Some(f),
+            Some(Err(_)) => return None,
+        };
+        Some(Self {
+            record,
+            averages,
+            fit,
+        })
+    }
+}
+
+/// The `POINT_DATA` sections of the VTK file: scalars, vectors and tensors per point, and
+/// the fit's when `with_fit`.
+fn write_vtk_point_data(
+    w: &mut dyn Write,
+    points: &[VtkPoint<'_>],
+    with_fit: bool,
+) -> io::Result<()> {
+    let mut s = VtkSections { w, points };
+    s.int_scalar("base", |p| p.record.base)?;
+    s.int_scalar("members", |p| p.record.members)?;
+    s.int_scalar("boundary", |p| p.record.boundary_particles)?;
+    s.scalar("volume", |p| p.averages.volume)?;
+    s.scalar("mean_stress", |p| p.averages.mean_stress())?;
+    s.scalar("stress_skew", |p| p.averages.stress_skew())?;
+    s.scalar("mean_rotation", |p| p.averages.mean_rotation)?;
+    s.vector("displacement", |p| {
+        p.record.position - p.record.reference_position
+    })?;
+    s.vector("couple_stress", |p| p.averages.couple_stress)?;
+    s.vector("curvature", |p| p.averages.curvature)?;
+    s.tensor("stress", 0.0, |p| p.averages.stress)?;
+    s.tensor("contact_stress", 0.0, |p| p.averages.contact_stress)?;
+    s.tensor("strain", 0.0, |p| p.averages.strain)?;
+    s.tensor("displacement_gradient", 0.0, |p| {
+        p.averages.displacement_gradient
+    })?;
+    s.tensor("velocity_gradient", 0.0, |p| p.averages.velocity_gradient)?;
+    if with_fit {
+        s.tensor("F", 1.0, |p| p.fit.map_or(DMat2::IDENTITY, |f| f.f))?;
+        s.scalar("fit_rms", |p| p.fit.map_or(0.0, |f| f.residual_rms))?;
+    }
+    Ok(())
+}
+
+/// Writes point-data sections of a VTK file: a header, then one value per point.
+struct VtkSections<'w, 'p> {
+    w: &'w mut dyn Write,
+    points: &'p [VtkPoint<'p>],
+}
+
+impl VtkSections<'_, '_> {
+    /// A section: its `header`, then `line` for every point.
+    fn section(
+        &mut self,
+        header: fmt::Arguments<'_>,
+        line: impl Fn(&mut dyn Write, &VtkPoint<'_>) -> io::Result<()>,
+    ) -> io::Result<()> {
+        writeln!(self.w, "{header}")?;
+        for p in self.points {
+            line(&mut *self.w, p)?;
+        }
+        Ok(())
+    }
+
+    /// Integer scalars `f` of the points.
+    fn int_scalar(&mut self, name: &str, f: impl Fn(&VtkPoint<'_>) -> usize) -> io::Result<()> {
+        self.section(
+            format_args!("SCALARS {name} int 1\nLOOKUP_TABLE default"),
+            |w, p| writeln!(w, "{}", f(p)),
+        )
+    }
+
+    /// Scalars `f` of the points.
+    fn scalar(&mut self, name: &str, f: impl Fn(&VtkPoint<'_>) -> f64) -> io::Result<()> {
+        self.section(
+            format_args!("SCALARS {name} double 1\nLOOKUP_TABLE default"),
+            |w, p| writeln!(w, "{:e}", f(p)),
+        )
+    }
+
+    /// In-plane vectors `f` of the points (z = 0).
+    fn vector(&mut self, name: &str, f: impl Fn(&VtkPoint<'_>) -> DVec2) -> io::Result<()> {
+        self.section(format_args!("VECTORS {name} double"), |w, p| {
+            let v = f(p);
+            writeln!(w, "{:e} {:e} 0", v.x, v.y)
+        })
+    }
+
+    /// 3 × 3 tensors: the in-plane block `m` of the points, zeros out of plane but `zz`.
+    fn tensor(
+        &mut self,
+        name: &str,
+        zz: f64,
+        m: impl Fn(&VtkPoint<'_>) -> DMat2,
+    ) -> io::Result<()> {
+        self.section(format_args!("TENSORS {name} double"), |w, p| {
+            let [xx, xy, yx, yy] = rows(m(p));
+            writeln!(w, "{xx:e} {xy:e} 0\n{yx:e} {yy:e} 0\n0 0 {zz:e}")
+        })
     }
 }
