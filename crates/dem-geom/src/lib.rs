@@ -7,6 +7,11 @@
 //! Section 3, Fig. 1) are built on: the overlap polygon, its area A₀, the contact line and
 //! its length b₀, the normal **n** and the contact point.
 //!
+//! Beside them: validated [`SimplePolygon`]s (convex or not: specimen outlines) and the
+//! [`planar`] helpers every crate of the workspace shares — cross products, signed areas,
+//! convex hulls, point–segment distances, half-plane clipping and the clean-up of vertex
+//! lists ([`planar::clean_vertices`], which both polygon types validate with).
+//!
 //! This crate knows nothing about forces, masses or time: it is the bottom layer of the
 //! workspace (`dem-contact`, `dem-cohesion`, `dem-mesh`, `dem-homog` and `dem-core` build on
 //! it). Lengths are in any consistent unit; every tolerance is relative to the size of the
@@ -16,7 +21,9 @@
 //! * to build and validate particle shapes (Voronoi cells, hexagons, rectangles);
 //! * to compute the overlap of two particles, or of a particle with a wall, for a contact
 //!   law ([`overlap()`], [`overlap_relative`], [`overlap_wall`], [`polygon_wall_overlap`]);
-//! * to inspect the overlap polygon itself ([`overlap_polygon`]), e.g. for pictures.
+//! * to inspect the overlap polygon itself ([`overlap_polygon`]), e.g. for pictures;
+//! * to describe a region (a specimen's outline) and ask what lies inside it
+//!   ([`SimplePolygon`]), or to clip, hull and measure polygons of your own ([`planar`]).
 //!
 //! ## Basic usage
 //! ```
@@ -55,8 +62,10 @@
 pub mod aabb;
 pub mod invalid;
 pub mod overlap;
+pub mod planar;
 pub mod polygon;
 pub mod pose;
+pub mod simple;
 pub mod wall;
 
 pub use aabb::Aabb;
@@ -66,6 +75,8 @@ pub use overlap::{
     Crossing, EdgeOrigin, Overlap, OverlapCache, OverlapPolygon, overlap, overlap_polygon,
     overlap_relative, overlap_relative_cached,
 };
-pub use polygon::{ConvexPolygon, MAX_VERTICES, PolygonError};
+pub use planar::CleanUpError;
+pub use polygon::{ConvexPolygon, MAX_INPUT_VERTICES, MAX_VERTICES, PolygonError};
 pub use pose::Pose;
+pub use simple::{SimplePolygon, SimplePolygonError};
 pub use wall::{Wall, WallError, overlap_wall, polygon_wall_overlap};

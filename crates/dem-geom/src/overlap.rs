@@ -53,6 +53,7 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+use crate::planar::cross;
 use crate::{ConvexPolygon, MAX_VERTICES, Pose};
 
 /// Capacity of the work arrays: every edge of both polygons.
@@ -289,11 +290,6 @@ impl OverlapPolygon {
         self.vertices.clear();
         self.origins.clear();
     }
-}
-
-#[inline]
-pub(crate) fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
 }
 
 #[inline]
@@ -680,41 +676,59 @@ impl<const N: usize> HalfPlanes<N> {
     /// Runs the deque algorithm; `false` if the intersection has no interior.
     fn intersect(&mut self, coincident: f64) -> bool {
         for li in 0..self.count {
-            let l = self.lines[li];
-            if self.len > 0 {
-                let back = self.head + self.len - 1;
-                let sides_differ = self.refs[self.dq[back] as usize].side != self.refs[li].side;
-                match compare_parallel(self.line_at(back), &l, coincident, sides_differ) {
-                    Parallel::No => {}
-                    Parallel::KeepOld => continue,
-                    Parallel::Merge => {
-                        self.merge_into(back, li);
-                        continue;
-                    }
-                    Parallel::ReplaceOld => self.len -= 1,
-                }
+            if !self.push_line(li, coincident) {
+                return false;
             }
-            while self.len >= 2 && l.outside(self.vtx[self.head + self.len - 1]) {
-                self.len -= 1;
-            }
-            while self.len >= 2 && l.outside(self.vtx[self.head + 1]) {
-                self.head += 1;
-                self.len -= 1;
-            }
-            let pos = self.head + self.len;
-            if self.len > 0 {
-                let back = *self.line_at(pos - 1);
-                if cross(back.d, l.d) <= 0.0 {
-                    // After the pops the new line turns by half a turn or more from the
-                    // last: the region left has no interior.
-                    return false;
-                }
-                self.vtx[pos] = back.intersect(&l);
-            }
-            self.dq[pos] = li as u8;
-            self.len += 1;
         }
-        // Close the chain: the last lines against the first and vice versa.
+        self.close_chain(coincident) && self.turns_left()
+    }
+
+    /// Adds line `li` at the back of the deque: a parallel line of the same direction is
+    /// kept, replaced or merged, lines that no longer bound the region are popped from both
+    /// ends. `false` if the region left has no interior.
+    #[inline(always)]
+    fn push_line(&mut self, li: usize, coincident: f64) -> bool {
+        let l = self.lines[li];
+        if self.len > 0 {
+            let back = self.head + self.len - 1;
+            let sides_differ = self.refs[self.dq[back] as usize].side != self.refs[li].side;
+            match compare_parallel(self.line_at(back), &l, coincident, sides_differ) {
+                Parallel::No => {}
+                Parallel::KeepOld => return true,
+                Parallel::Merge => {
+                    self.merge_into(back, li);
+                    return true;
+                }
+                Parallel::ReplaceOld => self.len -= 1,
+            }
+        }
+        while self.len >= 2 && l.outside(self.vtx[self.head + self.len - 1]) {
+            self.len -= 1;
+        }
+        while self.len >= 2 && l.outside(self.vtx[self.head + 1]) {
+            self.head += 1;
+            self.len -= 1;
+        }
+        let pos = self.head + self.len;
+        if self.len > 0 {
+            let back = *self.line_at(pos - 1);
+            if cross(back.d, l.d) <= 0.0 {
+                // After the pops the new line turns by half a turn or more from the
+                // last: the region left has no interior.
+                return false;
+            }
+            self.vtx[pos] = back.intersect(&l);
+        }
+        self.dq[pos] = li as u8;
+        self.len += 1;
+        true
+    }
+
+    /// Closes the chain: drops the last lines against the first and vice versa (parallel
+    /// ends kept, replaced or merged as in [`push_line`](Self::push_line)). `false` if
+    /// fewer than three lines are left.
+    #[inline(always)]
+    fn close_chain(&mut self, coincident: f64) -> bool {
         loop {
             if self.len < 2 {
                 return false;
@@ -757,10 +771,13 @@ impl<const N: usize> HalfPlanes<N> {
             }
             break;
         }
-        if self.len < 3 {
-            return false;
-        }
-        // Consecutive lines must turn left by less than half a turn.
+        self.len >= 3
+    }
+
+    /// Checks that consecutive lines turn left by less than half a turn (not parallel),
+    /// and if so sets the closing vertex (last line against the first).
+    #[inline(always)]
+    fn turns_left(&mut self) -> bool {
         for i in 0..self.len {
             let j = if i + 1 == self.len { 0 } else { i + 1 };
             let d1 = self.line_at(self.head + i).d;

@@ -3,6 +3,7 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+use crate::planar::{CleanUp, CleanUpError, clean_vertices, cross};
 use crate::{Aabb, InvalidValue, Pose};
 
 /// The owner named in the [`InvalidValue`]s of the convenience constructors.
@@ -12,13 +13,12 @@ const OWNER: &str = "ConvexPolygon";
 /// removed). The overlap routines keep their work arrays on the stack, sized from this.
 pub const MAX_VERTICES: usize = 32;
 
-/// Relative tolerance below which two consecutive vertices count as one point (relative to
-/// the polygon's size, the diagonal of its bounding box).
-const DUPLICATE_TOL: f64 = 1e-12;
-/// Relative tolerance on twice the area (relative to size²) below which a polygon is flat.
-const AREA_TOL: f64 = 1e-12;
-/// |sin| of the turning angle at a vertex below which the vertex counts as collinear.
-const COLLINEAR_TOL: f64 = 1e-10;
+/// The most points [`ConvexPolygon::new`] looks at: longer inputs are refused with
+/// [`PolygonError::TooManyVertices`] before any work. Whether a list of points cleans up to
+/// at most [`MAX_VERTICES`] vertices cannot be known without cleaning it, so the limit is a
+/// generous multiple: 64 points per vertex kept (duplicates and collinear points of a
+/// finely sampled outline).
+pub const MAX_INPUT_VERTICES: usize = 64 * MAX_VERTICES;
 
 /// What is wrong with the vertices given to [`ConvexPolygon::new`].
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -30,10 +30,13 @@ pub enum PolygonError {
         /// The number of vertices left.
         count: usize,
     },
-    /// More than [`MAX_VERTICES`] vertices after collinear points are removed.
+    /// More than [`MAX_VERTICES`] vertices after collinear points are removed, or more than
+    /// [`MAX_INPUT_VERTICES`] points given (refused before any clean-up), or a regular
+    /// polygon of more than [`MAX_VERTICES`] sides.
     #[error("a polygon may have at most {max} vertices; got {count}")]
     TooManyVertices {
-        /// The number of vertices given (after cleaning).
+        /// The number of vertices after cleaning (the number of points given, when that
+        /// exceeds [`MAX_INPUT_VERTICES`]; the sides of a regular polygon).
         count: usize,
         /// The limit, [`MAX_VERTICES`].
         max: usize,
@@ -71,8 +74,9 @@ pub enum PolygonError {
 ///
 /// Construction validates the input: at least three vertices, all finite, non-zero area,
 /// strictly convex once duplicate and collinear points are removed (with tolerances relative
-/// to the polygon's size), at most [`MAX_VERTICES`] vertices. Either winding is accepted and
-/// normalised to counter-clockwise.
+/// to the polygon's size, [`CleanUp::CONVEX`] of [`clean_vertices`]), at most
+/// [`MAX_VERTICES`] vertices. Either winding is accepted and normalised to
+/// counter-clockwise.
 ///
 /// The mass properties follow from the shape: for density ρ and out-of-plane thickness t,
 /// the mass is `M = ρ·t·A` and the moment of inertia about the centroid `Θ = ρ·t·J` with the
@@ -118,14 +122,25 @@ impl From<ConvexPolygon> for PolygonData {
     }
 }
 
-#[inline]
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
+impl From<CleanUpError> for PolygonError {
+    fn from(e: CleanUpError) -> Self {
+        match e {
+            CleanUpError::TooFewVertices { count } => Self::TooFewVertices { count },
+            CleanUpError::NonFiniteVertex { index, x, y } => Self::NonFiniteVertex { index, x, y },
+            CleanUpError::ZeroArea { area, size } => Self::ZeroArea { area, size },
+            CleanUpError::FoldsBack { index } | CleanUpError::ReflexVertex { index } => {
+                Self::NotConvex { index }
+            }
+        }
+    }
 }
 
 impl ConvexPolygon {
     /// Validates `vertices` (any frame, either winding) and stores them counter-clockwise
     /// about their centroid. Use [`new_placed`](Self::new_placed) to also get the centroid.
+    ///
+    /// O(n log n) in the number of points given; more than [`MAX_INPUT_VERTICES`] points
+    /// are refused at once ([`PolygonError::TooManyVertices`]).
     ///
     /// ```
     /// use dem_geom::{ConvexPolygon, PolygonError, glam::DVec2};
@@ -140,6 +155,12 @@ impl ConvexPolygon {
     ///     DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(1.0, 0.5), DVec2::new(1.0, 2.0),
     /// ]);
     /// assert!(matches!(dart, Err(PolygonError::NotConvex { index: 2 })));
+    /// // A dense sampling of a circle is refused without being looked at.
+    /// let circle: Vec<DVec2> = (0..100_000)
+    ///     .map(|k| DVec2::from_angle(k as f64 * 1e-4 * std::f64::consts::TAU))
+    ///     .collect();
+    /// assert!(matches!(ConvexPolygon::new(&circle),
+    ///                  Err(PolygonError::TooManyVertices { count: 100_000, .. })));
     /// ```
     pub fn new(vertices: &[DVec2]) -> Result<Self, PolygonError> {
         Self::new_placed(vertices).map(|(p, _)| p)
@@ -157,137 +178,66 @@ impl ConvexPolygon {
     /// assert!(back.iter().zip(&input).all(|(a, b)| (*a - *b).length() < 1e-14));
     /// ```
     pub fn new_placed(vertices: &[DVec2]) -> Result<(Self, DVec2), PolygonError> {
-        if vertices.len() < 3 {
-            return Err(PolygonError::TooFewVertices {
-                count: vertices.len(),
-            });
-        }
-        for (index, v) in vertices.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(PolygonError::NonFiniteVertex {
-                    index,
-                    x: v.x,
-                    y: v.y,
-                });
-            }
-        }
-        let bb = Aabb::from_points(vertices.iter().copied()).expect("non-empty");
-        let size = bb.extent().length();
-        // Work relative to the first vertex so that large coordinates lose nothing.
-        let origin = vertices[0];
-        let mut pts: Vec<(DVec2, usize)> = vertices
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (*v - origin, i))
-            .collect();
-
-        // Consecutive duplicates (including the closing pair).
-        let dup = DUPLICATE_TOL * size;
-        let mut i = 0;
-        while pts.len() > 1 && i < pts.len() {
-            let j = (i + 1) % pts.len();
-            if (pts[j].0 - pts[i].0).length() <= dup {
-                pts.remove(j);
-            } else {
-                i += 1;
-            }
-        }
-        if pts.len() < 3 {
-            return Err(PolygonError::TooFewVertices { count: pts.len() });
-        }
-
-        let twice_area: f64 = (0..pts.len())
-            .map(|k| cross(pts[k].0, pts[(k + 1) % pts.len()].0))
-            .sum();
-        if twice_area.abs() <= AREA_TOL * size * size {
-            return Err(PolygonError::ZeroArea {
-                area: 0.5 * twice_area,
-                size,
-            });
-        }
-        if twice_area < 0.0 {
-            pts.reverse();
-        }
-
-        // Remove collinear vertices; reject reflex ones.
-        loop {
-            let n = pts.len();
-            if n < 3 {
-                return Err(PolygonError::TooFewVertices { count: n });
-            }
-            let mut removed = false;
-            for k in 0..n {
-                let prev = pts[(k + n - 1) % n].0;
-                let here = pts[k].0;
-                let next = pts[(k + 1) % n].0;
-                let e1 = here - prev;
-                let e2 = next - here;
-                let s = cross(e1, e2) / (e1.length() * e2.length());
-                if s.abs() <= COLLINEAR_TOL {
-                    if e1.dot(e2) < 0.0 {
-                        // The boundary folds back on itself.
-                        return Err(PolygonError::NotConvex { index: pts[k].1 });
-                    }
-                    pts.remove(k);
-                    removed = true;
-                    break;
-                }
-                if s < 0.0 {
-                    return Err(PolygonError::NotConvex { index: pts[k].1 });
-                }
-            }
-            if !removed {
-                break;
-            }
-        }
-        let n = pts.len();
-        if n > MAX_VERTICES {
+        if vertices.len() > MAX_INPUT_VERTICES {
             return Err(PolygonError::TooManyVertices {
-                count: n,
+                count: vertices.len(),
                 max: MAX_VERTICES,
             });
         }
-        // All turns are left turns; a simple polygon turns exactly once in total.
-        let turning: f64 = (0..n)
-            .map(|k| {
-                let e1 = pts[k].0 - pts[(k + n - 1) % n].0;
-                let e2 = pts[(k + 1) % n].0 - pts[k].0;
-                cross(e1, e2).atan2(e1.dot(e2))
-            })
-            .sum();
-        if turning > std::f64::consts::TAU * 1.5 {
-            return Err(PolygonError::NotConvex { index: pts[0].1 });
+        let kept = clean_vertices(vertices, &CleanUp::CONVEX)?;
+        if kept.len() > MAX_VERTICES {
+            return Err(PolygonError::TooManyVertices {
+                count: kept.len(),
+                max: MAX_VERTICES,
+            });
         }
+        // Relative to the first input vertex, as the clean-up worked.
+        let origin = vertices[0];
+        let local: Vec<DVec2> = kept.iter().map(|&k| vertices[k] - origin).collect();
+        if winds_more_than_once(&local) {
+            return Err(PolygonError::NotConvex { index: kept[0] });
+        }
+        let (polygon, centroid) = Self::about_centroid(&local);
+        Ok((polygon, origin + centroid))
+    }
 
-        let local: Vec<DVec2> = pts.iter().map(|p| p.0).collect();
-        let (area, centroid_rel) = area_centroid(&local);
-        let centred: Vec<DVec2> = local.iter().map(|v| *v - centroid_rel).collect();
+    /// The polygon of the cleaned, counter-clockwise, strictly convex vertex list `local`,
+    /// moved to its centroid; and that centroid (in the frame of `local`).
+    fn about_centroid(local: &[DVec2]) -> (Self, DVec2) {
+        let (area, centroid) = area_centroid(local);
+        let centred: Vec<DVec2> = local.iter().map(|v| *v - centroid).collect();
         let polar_moment = polar_moment_about_origin(&centred);
         let bounding_radius = centred.iter().map(|v| v.length()).fold(0.0, f64::max);
-        Ok((
-            Self {
-                vertices: centred,
-                area,
-                polar_moment,
-                bounding_radius,
-            },
-            origin + centroid_rel,
-        ))
+        let polygon = Self {
+            vertices: centred,
+            area,
+            polar_moment,
+            bounding_radius,
+        };
+        (polygon, centroid)
     }
 
     /// The regular polygon with `sides` vertices on a circle of radius `circumradius`, the
-    /// first vertex on the +x axis.
+    /// first vertex on the +x axis. More than [`MAX_VERTICES`] sides are refused at once.
     ///
     /// ```
-    /// use dem_geom::ConvexPolygon;
+    /// use dem_geom::{ConvexPolygon, MAX_VERTICES, PolygonError};
     /// let hex = ConvexPolygon::regular(6, 1.0).unwrap();
     /// assert!((hex.area() - 1.5 * 3f64.sqrt()).abs() < 1e-14);
     /// assert!(ConvexPolygon::regular(2, 1.0).is_err());
+    /// assert_eq!(ConvexPolygon::regular(1_000_000, 1.0),
+    ///            Err(PolygonError::TooManyVertices { count: 1_000_000, max: MAX_VERTICES }));
     /// ```
     pub fn regular(sides: usize, circumradius: f64) -> Result<Self, PolygonError> {
         InvalidValue::positive(OWNER, "circumradius", circumradius)?;
         if sides < 3 {
             return Err(PolygonError::TooFewVertices { count: sides });
+        }
+        if sides > MAX_VERTICES {
+            return Err(PolygonError::TooManyVertices {
+                count: sides,
+                max: MAX_VERTICES,
+            });
         }
         let v: Vec<DVec2> = (0..sides)
             .map(|k| {
@@ -477,6 +427,20 @@ impl ConvexPolygon {
             cross(b - a, q - a) >= 0.0
         })
     }
+}
+
+/// Whether the counter-clockwise, strictly convex-turning vertex list `v` winds more than
+/// once: a simple polygon turns by exactly one full turn, a star polygon by two or more.
+fn winds_more_than_once(v: &[DVec2]) -> bool {
+    let n = v.len();
+    let turning: f64 = (0..n)
+        .map(|k| {
+            let e1 = v[k] - v[(k + n - 1) % n];
+            let e2 = v[(k + 1) % n] - v[k];
+            cross(e1, e2).atan2(e1.dot(e2))
+        })
+        .sum();
+    turning > std::f64::consts::TAU * 1.5
 }
 
 /// Area and centroid of a counter-clockwise polygon (shoelace about the first vertex).

@@ -194,6 +194,12 @@ struct Plane {
 }
 
 /// Clips the polygon in `verts[..len]` (with edge origins) by one plane, in place.
+///
+/// This is the contact pass's own Sutherland–Hodgman step, not
+/// [`planar::clip_half_plane`](crate::planar::clip_half_plane): it works in fixed stack
+/// arrays (no heap in the hot loop), labels the edge it creates with the wall's face for
+/// the overlap summary, and keeps its exact arithmetic (no tolerance, no snapping), which
+/// the wall contacts of every simulation depend on.
 fn clip(
     verts: &mut [DVec2; MAX_VERTICES + 3],
     origins: &mut [EdgeOrigin; MAX_VERTICES + 3],

@@ -1,7 +1,7 @@
 //! What can go wrong: [`HomogError`] for bad input (the whole pass fails), [`RveIssue`]
 //! for one RVE whose values cannot be formed (the pass goes on, that record says why).
 
-use dem_geom::InvalidValue;
+use dem_geom::{InvalidValue, SimplePolygonError};
 use serde::{Deserialize, Serialize};
 
 use crate::FitOrder;
@@ -111,6 +111,10 @@ pub enum HomogError {
         /// The signed area of the outline polygon.
         area: f64,
     },
+    /// The specimen outline is not a simple polygon for another reason: its boundary folds
+    /// back, touches or crosses itself (the inner error names the vertices).
+    #[error("invalid specimen outline: {0}")]
+    Outline(#[source] SimplePolygonError),
 }
 
 /// Why the values of one RVE could not be formed. The evaluation of the other RVEs goes on;

@@ -1,6 +1,7 @@
 //! The specimen's outline: which RVEs lie wholly inside it (Fig. 10b).
 
-use dem_geom::Aabb;
+use dem_geom::planar::{CleanUpError, signed_area};
+use dem_geom::{Aabb, SimplePolygon, SimplePolygonError};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -9,12 +10,14 @@ use crate::{HomogError, Snapshot};
 /// The outline of the specimen in its reference configuration, a closed polygon.
 ///
 /// Only particles whose RVE circle lies wholly inside it become base particles (Section
-/// 5.2, Fig. 10b): "inside" means inside by the even–odd rule and at least the circle's
-/// radius from every edge, which for a simple polygon (convex or not, an L-shape for
-/// instance) is exactly "the disc lies in the polygon". The vertices may be given in
-/// either orientation.
+/// 5.2, Fig. 10b): "inside" means inside the polygon and at least the circle's radius from
+/// every edge, which for a simple polygon (convex or not, an L-shape for instance) is
+/// exactly "the disc lies in the polygon". It is a validated [`SimplePolygon`]: the vertices
+/// may be given in either orientation, duplicate and collinear ones are dropped, and a
+/// boundary that touches or crosses itself is refused.
 ///
-/// `dem-mesh`'s `Outline` converts with `SpecimenOutline::polygon(outline.vertices())`.
+/// `dem-mesh`'s `Outline` converts with
+/// `SpecimenOutline::from(outline.as_simple_polygon().clone())`.
 ///
 /// ```
 /// use dem_homog::SpecimenOutline;
@@ -25,17 +28,34 @@ use crate::{HomogError, Snapshot};
 /// assert_eq!(box_.area(), 8.0);
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
 pub struct SpecimenOutline {
-    vertices: Vec<DVec2>,
+    polygon: SimplePolygon,
 }
 
-fn signed_area(v: &[DVec2]) -> f64 {
-    let n = v.len();
-    (0..n).map(|i| v[i].perp_dot(v[(i + 1) % n])).sum::<f64>() * 0.5
+impl From<SimplePolygon> for SpecimenOutline {
+    /// The outline of a polygon validated elsewhere.
+    ///
+    /// ```
+    /// use dem_homog::SpecimenOutline;
+    /// use dem_homog::glam::DVec2;
+    /// use dem_geom::SimplePolygon;
+    /// let t = SimplePolygon::new(&[DVec2::ZERO, DVec2::X, DVec2::Y]).unwrap();
+    /// assert_eq!(SpecimenOutline::from(t).area(), 0.5);
+    /// ```
+    fn from(polygon: SimplePolygon) -> Self {
+        Self { polygon }
+    }
 }
 
 impl SpecimenOutline {
     /// An outline from the vertices of a closed polygon (either orientation).
+    ///
+    /// A list of fewer than three vertices, a non-finite vertex and a polygon without area
+    /// (or fewer than three distinct, non-collinear vertices) give
+    /// [`HomogError::OutlineTooFewVertices`], [`HomogError::OutlineNonFinite`] and
+    /// [`HomogError::OutlineDegenerate`]; any other flaw (a boundary that folds back,
+    /// touches or crosses itself) [`HomogError::Outline`].
     ///
     /// ```
     /// use dem_homog::{HomogError, SpecimenOutline};
@@ -49,35 +69,31 @@ impl SpecimenOutline {
     /// assert!(!l.contains_disc(DVec2::new(1.5, 1.5), 0.1));
     /// assert_eq!(SpecimenOutline::polygon(&[DVec2::ZERO, DVec2::X]),
     ///            Err(HomogError::OutlineTooFewVertices { count: 2 }));
+    /// let crossed = [DVec2::ZERO, DVec2::new(3.0, 0.0), DVec2::new(0.0, 2.0), DVec2::new(1.0, 3.0)];
+    /// assert!(matches!(SpecimenOutline::polygon(&crossed), Err(HomogError::Outline(_))));
     /// ```
     pub fn polygon(vertices: &[DVec2]) -> Result<Self, HomogError> {
-        if vertices.len() < 3 {
-            return Err(HomogError::OutlineTooFewVertices {
-                count: vertices.len(),
-            });
-        }
-        if let Some((index, v)) = vertices
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !(v.x.is_finite() && v.y.is_finite()))
-        {
-            return Err(HomogError::OutlineNonFinite {
-                index,
-                x: v.x,
-                y: v.y,
-            });
-        }
-        let area = signed_area(vertices);
-        let scale = vertices
-            .iter()
-            .map(|v| (*v - vertices[0]).length_squared())
-            .fold(0.0, f64::max);
-        if area.abs() <= 1e-12 * scale {
-            return Err(HomogError::OutlineDegenerate { area });
-        }
-        Ok(Self {
-            vertices: vertices.to_vec(),
-        })
+        let polygon = SimplePolygon::new(vertices).map_err(|e| match e {
+            SimplePolygonError::Vertices(CleanUpError::TooFewVertices { count })
+                if count == vertices.len() =>
+            {
+                HomogError::OutlineTooFewVertices { count }
+            }
+            SimplePolygonError::Vertices(CleanUpError::NonFiniteVertex { index, x, y }) => {
+                HomogError::OutlineNonFinite { index, x, y }
+            }
+            SimplePolygonError::Vertices(CleanUpError::ZeroArea { area, .. }) => {
+                HomogError::OutlineDegenerate { area }
+            }
+            // Fewer than three distinct, non-collinear vertices: no area either.
+            SimplePolygonError::Vertices(CleanUpError::TooFewVertices { .. }) => {
+                HomogError::OutlineDegenerate {
+                    area: signed_area(vertices),
+                }
+            }
+            e => HomogError::Outline(e),
+        })?;
+        Ok(Self { polygon })
     }
 
     /// The axis-aligned rectangle with opposite corners `a` and `b`.
@@ -130,7 +146,7 @@ impl SpecimenOutline {
         Self::rectangle(lo, hi)
     }
 
-    /// The vertices, as given.
+    /// The vertices, counter-clockwise, without duplicate or collinear ones.
     ///
     /// ```
     /// use dem_homog::SpecimenOutline;
@@ -139,7 +155,19 @@ impl SpecimenOutline {
     /// assert_eq!(r.vertices().len(), 4);
     /// ```
     pub fn vertices(&self) -> &[DVec2] {
-        &self.vertices
+        self.polygon.vertices()
+    }
+
+    /// The outline as a [`SimplePolygon`].
+    ///
+    /// ```
+    /// use dem_homog::SpecimenOutline;
+    /// use dem_homog::glam::DVec2;
+    /// let r = SpecimenOutline::rectangle(DVec2::ZERO, DVec2::new(2.0, 1.0)).unwrap();
+    /// assert_eq!(r.as_simple_polygon().aabb().max, DVec2::new(2.0, 1.0));
+    /// ```
+    pub fn as_simple_polygon(&self) -> &SimplePolygon {
+        &self.polygon
     }
 
     /// The enclosed area (positive for either orientation).
@@ -151,10 +179,11 @@ impl SpecimenOutline {
     /// assert_eq!(t.area(), 0.5);
     /// ```
     pub fn area(&self) -> f64 {
-        signed_area(&self.vertices).abs()
+        self.polygon.area()
     }
 
-    /// Whether point `p` is inside (even–odd rule; points on an edge may go either way).
+    /// Whether point `p` is inside the closed outline ([`SimplePolygon::contains`]: points
+    /// on an edge, up to rounding, count as inside).
     ///
     /// ```
     /// use dem_homog::SpecimenOutline;
@@ -164,19 +193,7 @@ impl SpecimenOutline {
     /// assert!(!r.contains(DVec2::new(1.5, 0.5)));
     /// ```
     pub fn contains(&self, p: DVec2) -> bool {
-        let v = &self.vertices;
-        let n = v.len();
-        let mut inside = false;
-        for i in 0..n {
-            let (a, b) = (v[i], v[(i + 1) % n]);
-            if (a.y > p.y) != (b.y > p.y) {
-                let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
-                if p.x < x {
-                    inside = !inside;
-                }
-            }
-        }
-        inside
+        self.polygon.contains(p)
     }
 
     /// The distance from `p` to the nearest edge.
@@ -188,21 +205,7 @@ impl SpecimenOutline {
     /// assert_eq!(r.distance_to_boundary(DVec2::new(1.0, 1.5)), 0.5);
     /// ```
     pub fn distance_to_boundary(&self, p: DVec2) -> f64 {
-        let v = &self.vertices;
-        let n = v.len();
-        (0..n)
-            .map(|i| {
-                let (a, b) = (v[i], v[(i + 1) % n]);
-                let e = b - a;
-                let len2 = e.length_squared();
-                let t = if len2 > 0.0 {
-                    ((p - a).dot(e) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                (p - (a + e * t)).length()
-            })
-            .fold(f64::INFINITY, f64::min)
+        self.polygon.distance_to_boundary(p)
     }
 
     /// Whether the disc of radius `r` about `centre` lies wholly inside (touching the

@@ -1,6 +1,7 @@
 //! Representative volume elements RVE_N around base particles (Section 5.2, Fig. 10).
 
 use dem_geom::InvalidValue;
+use dem_geom::planar::convex_hull_indices;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -155,37 +156,138 @@ pub struct RveSet {
     pub(crate) hulls: Vec<u32>,
 }
 
-/// Counter-clockwise convex hull (Andrew's monotone chain) of `idx` by `pos`, without
-/// collinear points.
-fn convex_hull(idx: &[u32], pos: impl Fn(u32) -> DVec2, out: &mut Vec<u32>) {
-    let mut pts: Vec<u32> = idx.to_vec();
-    pts.sort_by(|&a, &b| {
-        let (pa, pb) = (pos(a), pos(b));
-        pa.x.total_cmp(&pb.x)
-            .then(pa.y.total_cmp(&pb.y))
-            .then(a.cmp(&b))
-    });
-    if pts.len() < 3 {
-        out.extend_from_slice(&pts);
-        return;
-    }
-    let turn = |o: u32, a: u32, b: u32| (pos(a) - pos(o)).perp_dot(pos(b) - pos(o));
-    let mut hull: Vec<u32> = Vec::with_capacity(2 * pts.len());
-    for &p in &pts {
-        while hull.len() >= 2 && turn(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0 {
-            hull.pop();
+/// A uniform grid over points, each cell listing the points in it (flat, by cell).
+struct CellGrid {
+    lo: DVec2,
+    h: f64,
+    nx: usize,
+    ny: usize,
+    /// Cell `c` holds `items[start[c]..start[c + 1]]`.
+    start: Vec<usize>,
+    items: Vec<u32>,
+}
+
+impl CellGrid {
+    /// Cells no smaller than `radius`, at most about four per point.
+    fn new(points: &[DVec2], radius: f64) -> Self {
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for p in points {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
         }
-        hull.push(p);
-    }
-    let lower = hull.len() + 1;
-    for &p in pts.iter().rev().skip(1) {
-        while hull.len() >= lower && turn(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0 {
-            hull.pop();
+        let extent = (hi - lo).max(DVec2::splat(radius));
+        let mut h = radius;
+        let cells_for = |h: f64| ((extent.x / h).floor() + 1.0) * ((extent.y / h).floor() + 1.0);
+        let limit = 4.0 * points.len() as f64 + 16.0;
+        if cells_for(h) > limit {
+            h *= (cells_for(h) / limit).sqrt();
+            while cells_for(h) > limit {
+                h *= 1.5;
+            }
         }
-        hull.push(p);
+        let nx = (extent.x / h).floor() as usize + 1;
+        let ny = (extent.y / h).floor() as usize + 1;
+        let mut grid = Self {
+            lo,
+            h,
+            nx,
+            ny,
+            start: vec![0usize; nx * ny + 1],
+            items: vec![0u32; points.len()],
+        };
+        for p in points {
+            let (cx, cy) = grid.cell_of(*p);
+            grid.start[cy * nx + cx + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            grid.start[c + 1] += grid.start[c];
+        }
+        let mut fill = grid.start.clone();
+        for (i, p) in points.iter().enumerate() {
+            let (cx, cy) = grid.cell_of(*p);
+            grid.items[fill[cy * nx + cx]] = i as u32;
+            fill[cy * nx + cx] += 1;
+        }
+        grid
     }
-    hull.pop(); // the first point again
-    out.extend_from_slice(&hull);
+
+    /// The cell of `p` (clamped to the grid).
+    fn cell_of(&self, p: DVec2) -> (usize, usize) {
+        let c = ((p - self.lo) / self.h).floor();
+        (
+            (c.x.max(0.0) as usize).min(self.nx - 1),
+            (c.y.max(0.0) as usize).min(self.ny - 1),
+        )
+    }
+
+    /// Appends to `out` the points within `radius` of `x` (grid order, not sorted).
+    fn push_within(&self, points: &[DVec2], x: DVec2, radius: f64, out: &mut Vec<u32>) {
+        // Cells within `radius` of a point: the grid search reach (h ≥ radius → 1 cell).
+        let reach = (radius / self.h).ceil() as usize;
+        let r2 = radius * radius;
+        let (cx, cy) = self.cell_of(x);
+        for gy in cy.saturating_sub(reach)..=(cy + reach).min(self.ny - 1) {
+            for gx in cx.saturating_sub(reach)..=(cx + reach).min(self.nx - 1) {
+                let c = gy * self.nx + gx;
+                for &j in &self.items[self.start[c]..self.start[c + 1]] {
+                    if (points[j as usize] - x).length_squared() <= r2 {
+                        out.push(j);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The base particles and their members, stored flat: the lists of [`RveSet`].
+#[derive(Default)]
+struct Membership {
+    bases: Vec<u32>,
+    base_positions: Vec<DVec2>,
+    member_offsets: Vec<usize>,
+    members: Vec<u32>,
+}
+
+impl Membership {
+    /// Every point whose disc of `radius` lies inside `outline`, with the points within
+    /// `radius` of it (ascending).
+    fn find(points: &[DVec2], outline: &SpecimenOutline, radius: f64) -> Self {
+        let grid = CellGrid::new(points, radius);
+        let mut m = Self {
+            member_offsets: vec![0],
+            ..Self::default()
+        };
+        for (b, &xb) in points.iter().enumerate() {
+            if !outline.contains_disc(xb, radius) {
+                continue;
+            }
+            let start = m.members.len();
+            grid.push_within(points, xb, radius, &mut m.members);
+            m.members[start..].sort_unstable();
+            m.bases.push(b as u32);
+            m.base_positions.push(xb);
+            m.member_offsets.push(m.members.len());
+        }
+        m
+    }
+
+    /// The counter-clockwise convex hull of each RVE's members (by `points`), flat: the
+    /// offsets and the member indices.
+    fn hulls(&self, points: &[DVec2]) -> (Vec<usize>, Vec<u32>) {
+        let mut offsets = vec![0usize];
+        let mut hulls = Vec::new();
+        let mut local = Vec::new();
+        for k in 0..self.bases.len() {
+            let members = &self.members[self.member_offsets[k]..self.member_offsets[k + 1]];
+            local.clear();
+            local.extend(members.iter().map(|&i| points[i as usize]));
+            // Members are ascending, so ties broken by local index are broken by particle.
+            hulls.extend(convex_hull_indices(&local).into_iter().map(|j| members[j]));
+            offsets.push(hulls.len());
+        }
+        (offsets, hulls)
+    }
 }
 
 impl RveSet {
@@ -212,104 +314,28 @@ impl RveSet {
         reference.validate()?;
         // Re-check the size: the field is private, but the options may come from serde.
         RveOptions::new(options.size)?;
-        let n = reference.particles.len();
         let mean_diameter = reference.mean_diameter();
         let radius = 0.5 * options.size * mean_diameter;
-        let pos = |i: u32| reference.particles[i as usize].reference_position;
-
-        // A uniform grid of cells no smaller than the radius, at most ~4 cells per particle.
-        let mut lo = DVec2::splat(f64::INFINITY);
-        let mut hi = DVec2::splat(f64::NEG_INFINITY);
-        for p in &reference.particles {
-            lo = lo.min(p.reference_position);
-            hi = hi.max(p.reference_position);
-        }
-        let extent = (hi - lo).max(DVec2::splat(radius));
-        let mut h = radius;
-        let cells_for = |h: f64| ((extent.x / h).floor() + 1.0) * ((extent.y / h).floor() + 1.0);
-        let limit = 4.0 * n as f64 + 16.0;
-        if cells_for(h) > limit {
-            h *= (cells_for(h) / limit).sqrt();
-            while cells_for(h) > limit {
-                h *= 1.5;
-            }
-        }
-        let nx = (extent.x / h).floor() as usize + 1;
-        let ny = (extent.y / h).floor() as usize + 1;
-        let cell_of = |p: DVec2| {
-            let c = ((p - lo) / h).floor();
-            (
-                (c.x.max(0.0) as usize).min(nx - 1),
-                (c.y.max(0.0) as usize).min(ny - 1),
-            )
+        let points: Vec<DVec2> = reference
+            .particles
+            .iter()
+            .map(|p| p.reference_position)
+            .collect();
+        let m = Membership::find(&points, outline, radius);
+        let (hull_offsets, hulls) = if options.boundary == BoundaryRule::ReferenceHull {
+            m.hulls(&points)
+        } else {
+            (vec![0], Vec::new())
         };
-        let mut cell_start = vec![0usize; nx * ny + 1];
-        for p in &reference.particles {
-            let (cx, cy) = cell_of(p.reference_position);
-            cell_start[cy * nx + cx + 1] += 1;
-        }
-        for c in 0..nx * ny {
-            cell_start[c + 1] += cell_start[c];
-        }
-        let mut fill = cell_start.clone();
-        let mut cell_items = vec![0u32; n];
-        for (i, p) in reference.particles.iter().enumerate() {
-            let (cx, cy) = cell_of(p.reference_position);
-            cell_items[fill[cy * nx + cx]] = i as u32;
-            fill[cy * nx + cx] += 1;
-        }
-        // Cells within `radius` of a point: the grid search reach (h ≥ radius → 1 cell).
-        let reach = (radius / h).ceil() as usize;
-
-        let mut bases = Vec::new();
-        let mut base_positions = Vec::new();
-        let mut member_offsets = vec![0usize];
-        let mut members = Vec::new();
-        let r2 = radius * radius;
-        for b in 0..n as u32 {
-            let xb = pos(b);
-            if !outline.contains_disc(xb, radius) {
-                continue;
-            }
-            let (cx, cy) = cell_of(xb);
-            let start = members.len();
-            for gy in cy.saturating_sub(reach)..=(cy + reach).min(ny - 1) {
-                for gx in cx.saturating_sub(reach)..=(cx + reach).min(nx - 1) {
-                    let c = gy * nx + gx;
-                    for &j in &cell_items[cell_start[c]..cell_start[c + 1]] {
-                        if (pos(j) - xb).length_squared() <= r2 {
-                            members.push(j);
-                        }
-                    }
-                }
-            }
-            members[start..].sort_unstable();
-            bases.push(b);
-            base_positions.push(xb);
-            member_offsets.push(members.len());
-        }
-
-        let mut hull_offsets = vec![0usize];
-        let mut hulls = Vec::new();
-        if options.boundary == BoundaryRule::ReferenceHull {
-            for k in 0..bases.len() {
-                convex_hull(
-                    &members[member_offsets[k]..member_offsets[k + 1]],
-                    pos,
-                    &mut hulls,
-                );
-                hull_offsets.push(hulls.len());
-            }
-        }
         Ok(Self {
             options,
-            particle_count: n,
+            particle_count: points.len(),
             mean_diameter,
             radius,
-            bases,
-            base_positions,
-            member_offsets,
-            members,
+            bases: m.bases,
+            base_positions: m.base_positions,
+            member_offsets: m.member_offsets,
+            members: m.members,
             hull_offsets,
             hulls,
         })

@@ -3,7 +3,8 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use crate::geom::{bounds, cross};
+use crate::geom::bounds;
+use dem_geom::planar::cross;
 
 /// Tolerance, relative to the specimen's length scale, on the distance of an edge's ends to
 /// the other particle's edge line, and the shortest shared edge that is listed.

@@ -10,12 +10,14 @@ use voronoice::{BoundingBox, ClipBehavior, Point, VoronoiBuilder};
 
 use crate::adjacency::shared_length;
 use crate::error::MeshError;
-use crate::geom::{
-    HalfPlane, bounds, clip, clip_all, convex_contains, convex_hull, dedup, signed_area,
-};
+use crate::geom::bounds;
 use crate::outline::{LocalOutline, Outline, ReflexCorner};
 use crate::specimen::{Cell, Specimen};
 use dem_geom::InvalidValue;
+use dem_geom::planar::{
+    HalfPlane, clip_half_plane, clip_half_planes, convex_contains, convex_hull, remove_duplicates,
+    signed_area,
+};
 
 /// The owner named in this module's [`InvalidValue`]s.
 const OWNER: &str = "RandomLattice";
@@ -633,6 +635,28 @@ fn voronoi_cells(
     extent: DVec2,
     s: f64,
 ) -> Result<Vec<Option<Vec<DVec2>>>, MeshError> {
+    let (pts, reach) = voronoi_sites(sites, extent, s);
+    // The box is not used for clipping (ClipBehavior::None); it only has to hold the sites.
+    let centre = Point {
+        x: 0.5 * extent.x,
+        y: 0.5 * extent.y,
+    };
+    let bbox = BoundingBox::new(centre, 8.0 * (extent.x + reach), 8.0 * (extent.y + reach));
+    let v = VoronoiBuilder::default()
+        .set_sites(pts)
+        .set_bounding_box(bbox)
+        .set_clip_behavior(ClipBehavior::None)
+        .build()
+        .ok_or(MeshError::Voronoi {
+            reason: "no Delaunay triangle (too few or collinear sites)",
+        })?;
+    closed_cells(&v, sites.len(), s)
+}
+
+/// The sites of the Voronoi construction: the real ones first, then their mirror images
+/// across the sides of the bounding box `[0, extent]` (for those within the mirror band),
+/// then a far ring of guards; and the guards' distance beyond the box.
+fn voronoi_sites(sites: &[DVec2], extent: DVec2, s: f64) -> (Vec<Point>, f64) {
     let band = MIRROR_BAND * s;
     let eps = 1e-9 * s;
     let mut pts: Vec<Point> = sites.iter().map(|p| Point { x: p.x, y: p.y }).collect();
@@ -674,29 +698,26 @@ fn voronoi_cells(
         let g = DVec2::new(gx, gy) * (extent + DVec2::splat(reach));
         pts.push(Point { x: g.x, y: g.y });
     }
-    // The box is not used for clipping (ClipBehavior::None); it only has to hold the sites.
-    let centre = Point {
-        x: 0.5 * extent.x,
-        y: 0.5 * extent.y,
-    };
-    let bbox = BoundingBox::new(centre, 8.0 * (extent.x + reach), 8.0 * (extent.y + reach));
-    let v = VoronoiBuilder::default()
-        .set_sites(pts)
-        .set_bounding_box(bbox)
-        .set_clip_behavior(ClipBehavior::None)
-        .build()
-        .ok_or(MeshError::Voronoi {
-            reason: "no Delaunay triangle (too few or collinear sites)",
-        })?;
-    let mut on_hull = vec![false; sites.len()];
+    (pts, reach)
+}
+
+/// The cells of the first `count` (real) sites of the diagram `v`, counter-clockwise,
+/// repeated vertices removed; an error if a real site lies on the hull (its cell is open)
+/// or the diagram is unusable.
+fn closed_cells(
+    v: &voronoice::Voronoi,
+    count: usize,
+    s: f64,
+) -> Result<Vec<Option<Vec<DVec2>>>, MeshError> {
+    let mut on_hull = vec![false; count];
     for &h in &v.triangulation().hull {
         if let Some(x) = on_hull.get_mut(h) {
             *x = true;
         }
     }
     let verts = v.vertices();
-    let mut cells = Vec::with_capacity(sites.len());
-    for (k, idx) in v.cells().iter().take(sites.len()).enumerate() {
+    let mut cells = Vec::with_capacity(count);
+    for (k, idx) in v.cells().iter().take(count).enumerate() {
         if idx.is_empty() {
             cells.push(None);
             continue;
@@ -718,7 +739,7 @@ fn voronoi_cells(
                 reason: "a Voronoi vertex is not finite",
             });
         }
-        dedup(&mut c, CLIP_TOL * s);
+        remove_duplicates(&mut c, CLIP_TOL * s);
         if signed_area(&c) < 0.0 {
             c.reverse();
         }
@@ -753,7 +774,7 @@ fn clip_to_pieces(cell: &[DVec2], local: &LocalOutline, tol: f64) -> Vec<Vec<DVe
         if piece.hi.x < lo.x || piece.lo.x > hi.x || piece.hi.y < lo.y || piece.lo.y > hi.y {
             continue;
         }
-        let p = clip_all(cell, &piece.planes, tol);
+        let p = clip_half_planes(cell, &piece.planes, tol);
         if !p.is_empty() {
             parts.push(p);
         }
@@ -807,10 +828,10 @@ fn redistribute(
             .filter(|&&k| k != j)
             .map(|&k| {
                 let n = sites[k] - sites[j];
-                HalfPlane::through((sites[j] + sites[k]) * 0.5, n.perp(), 1.0)
+                HalfPlane::left_of_line((sites[j] + sites[k]) * 0.5, n.perp())
             })
             .collect();
-        let f = clip_all(piece, &planes, tol);
+        let f = clip_half_planes(piece, &planes, tol);
         if !f.is_empty() {
             out.push((j, f));
         }
@@ -830,12 +851,12 @@ fn corner_split(
 ) -> Option<Vec<Vec<DVec2>>> {
     let c = r.at;
     // Side 1: the wedge from `first` to the ray; side 2: from the ray to `last`.
-    let side1 = clip(cell, &HalfPlane::through(c, r.first, 1.0), tol);
-    let side2 = clip(cell, &HalfPlane::through(c, r.last, -1.0), tol);
+    let side1 = clip_half_plane(cell, &HalfPlane::left_of_line(c, r.first), tol);
+    let side2 = clip_half_plane(cell, &HalfPlane::right_of_line(c, r.last), tol);
     let split = |t: f64| -> (Vec<Vec<DVec2>>, Vec<Vec<DVec2>>) {
         let dir = r.lo * (1.0 - t) + r.hi * t;
-        let a = clip(&side1, &HalfPlane::through(c, dir, -1.0), tol);
-        let b = clip(&side2, &HalfPlane::through(c, dir, 1.0), tol);
+        let a = clip_half_plane(&side1, &HalfPlane::right_of_line(c, dir), tol);
+        let b = clip_half_plane(&side2, &HalfPlane::left_of_line(c, dir), tol);
         (
             clip_to_pieces(&a, local, tol),
             clip_to_pieces(&b, local, tol),

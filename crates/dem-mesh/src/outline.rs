@@ -1,14 +1,12 @@
 //! Specimen outlines: rectangles, L-shapes and general simple polygons.
 
-use dem_geom::Aabb;
+use dem_geom::planar::{CleanUpError, HalfPlane, cross};
+use dem_geom::{Aabb, SimplePolygon, SimplePolygonError};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{MeshError, finite_point};
-use crate::geom::{HalfPlane, convex_contains, cross, segment_distance, signed_area};
-
-/// Relative tolerance (to the outline's diagonal) for collinear and duplicate vertices.
-const OUTLINE_TOL: f64 = 1e-12;
+use crate::geom::bounds;
 
 /// A quadrant of a rectangle, named by the corner it contains.
 ///
@@ -143,9 +141,10 @@ struct Reentrant {
 /// A validated specimen outline: the region the particles fill.
 ///
 /// Three shapes: [`rectangle`](Self::rectangle), [`l_shape`](Self::l_shape) and a general
-/// simple [`polygon`](Self::polygon). Every outline knows its boundary (counter-clockwise),
-/// its area, bounding box and a decomposition into convex pieces, which the generators clip
-/// cells with.
+/// simple [`polygon`](Self::polygon). Every outline is a [`SimplePolygon`]
+/// ([`as_simple_polygon`](Self::as_simple_polygon)), which gives its boundary
+/// (counter-clockwise), area, bounding box and distances, and carries a decomposition into
+/// convex pieces, which the generators clip cells with.
 ///
 /// ```
 /// use dem_mesh::{Outline, Quadrant, glam::DVec2};
@@ -160,9 +159,7 @@ struct Reentrant {
 #[serde(try_from = "OutlineShape", into = "OutlineShape")]
 pub struct Outline {
     shape: OutlineShape,
-    vertices: Vec<DVec2>,
-    area: f64,
-    aabb: Aabb,
+    polygon: SimplePolygon,
     pieces: Vec<Vec<DVec2>>,
 }
 
@@ -206,6 +203,103 @@ fn rect_vertices(min: DVec2, max: DVec2) -> Vec<DVec2> {
     vec![min, DVec2::new(max.x, min.y), max, DVec2::new(min.x, max.y)]
 }
 
+/// The boundary of an L-shape, counter-clockwise (see [`Outline::l_shape`]).
+fn l_vertices(lo: DVec2, hi: DVec2, c: DVec2, removed: Quadrant) -> Vec<DVec2> {
+    match removed {
+        Quadrant::UpperRight => vec![
+            lo,
+            DVec2::new(hi.x, lo.y),
+            DVec2::new(hi.x, c.y),
+            c,
+            DVec2::new(c.x, hi.y),
+            DVec2::new(lo.x, hi.y),
+        ],
+        Quadrant::UpperLeft => vec![
+            lo,
+            DVec2::new(hi.x, lo.y),
+            hi,
+            DVec2::new(c.x, hi.y),
+            c,
+            DVec2::new(lo.x, c.y),
+        ],
+        Quadrant::LowerLeft => vec![
+            DVec2::new(c.x, lo.y),
+            DVec2::new(hi.x, lo.y),
+            hi,
+            DVec2::new(lo.x, hi.y),
+            DVec2::new(lo.x, c.y),
+            c,
+        ],
+        Quadrant::LowerRight => vec![
+            lo,
+            DVec2::new(c.x, lo.y),
+            c,
+            DVec2::new(hi.x, c.y),
+            hi,
+            DVec2::new(lo.x, hi.y),
+        ],
+    }
+}
+
+/// The two rectangles of an L-shape: the full-width strip away from the removed quadrant,
+/// and the rest (the cut extends the removed quadrant's horizontal edge).
+fn l_pieces(lo: DVec2, hi: DVec2, c: DVec2, removed: Quadrant) -> Vec<Vec<DVec2>> {
+    let (strip, rest) = if removed.upper() {
+        let strip = (lo, DVec2::new(hi.x, c.y));
+        let rest = if removed.right() {
+            (DVec2::new(lo.x, c.y), DVec2::new(c.x, hi.y))
+        } else {
+            (c, hi)
+        };
+        (strip, rest)
+    } else {
+        let strip = (DVec2::new(lo.x, c.y), hi);
+        let rest = if removed.right() {
+            (lo, c)
+        } else {
+            (DVec2::new(c.x, lo.y), DVec2::new(hi.x, c.y))
+        };
+        (strip, rest)
+    };
+    vec![
+        rect_vertices(strip.0, strip.1),
+        rect_vertices(rest.0, rest.1),
+    ]
+}
+
+/// The validated boundary of an outline, its errors told as [`MeshError::InvalidOutline`].
+fn boundary(vertices: &[DVec2]) -> Result<SimplePolygon, MeshError> {
+    SimplePolygon::new(vertices).map_err(|e| {
+        let (index, reason) = match e {
+            SimplePolygonError::Vertices(CleanUpError::TooFewVertices { count })
+                if count == vertices.len() =>
+            {
+                (count, "at least 3 vertices are needed")
+            }
+            SimplePolygonError::Vertices(CleanUpError::TooFewVertices { .. }) => {
+                (0, "fewer than 3 distinct, non-collinear vertices")
+            }
+            SimplePolygonError::Vertices(CleanUpError::NonFiniteVertex { index, .. }) => {
+                (index, "vertex is not finite")
+            }
+            SimplePolygonError::Vertices(CleanUpError::ZeroArea { .. }) => {
+                (0, "the polygon encloses no area")
+            }
+            SimplePolygonError::Vertices(CleanUpError::FoldsBack { index }) => {
+                (index, "the boundary folds back on itself")
+            }
+            SimplePolygonError::SelfIntersecting { other, .. } => {
+                (other, "the polygon touches or crosses itself")
+            }
+            e => (
+                e.vertex().unwrap_or(0),
+                "the vertices do not form a simple polygon",
+            ),
+        };
+        MeshError::InvalidOutline { index, reason }
+    })
+}
+
 impl Outline {
     /// The axis-aligned rectangle `[min, max]`.
     ///
@@ -219,13 +313,10 @@ impl Outline {
     pub fn rectangle(min: DVec2, max: DVec2) -> Result<Self, MeshError> {
         check_box(min, max)?;
         let vertices = rect_vertices(min, max);
-        let e = max - min;
         Ok(Self {
             shape: OutlineShape::Rectangle { min, max },
-            pieces: vec![vertices.clone()],
-            vertices,
-            area: e.x * e.y,
-            aabb: Aabb::new(min, max),
+            polygon: boundary(&vertices)?,
+            pieces: vec![vertices],
         })
     }
 
@@ -263,65 +354,6 @@ impl Outline {
                 reason: "must lie strictly inside the rectangle [min, max]",
             });
         }
-        let (c, lo, hi) = (corner, min, max);
-        let vertices = match removed {
-            Quadrant::UpperRight => vec![
-                lo,
-                DVec2::new(hi.x, lo.y),
-                DVec2::new(hi.x, c.y),
-                c,
-                DVec2::new(c.x, hi.y),
-                DVec2::new(lo.x, hi.y),
-            ],
-            Quadrant::UpperLeft => vec![
-                lo,
-                DVec2::new(hi.x, lo.y),
-                hi,
-                DVec2::new(c.x, hi.y),
-                c,
-                DVec2::new(lo.x, c.y),
-            ],
-            Quadrant::LowerLeft => vec![
-                DVec2::new(c.x, lo.y),
-                DVec2::new(hi.x, lo.y),
-                hi,
-                DVec2::new(lo.x, hi.y),
-                DVec2::new(lo.x, c.y),
-                c,
-            ],
-            Quadrant::LowerRight => vec![
-                lo,
-                DVec2::new(c.x, lo.y),
-                c,
-                DVec2::new(hi.x, c.y),
-                hi,
-                DVec2::new(lo.x, hi.y),
-            ],
-        };
-        // Two rectangles: the full-width strip away from the removed quadrant, and the
-        // rest (the cut extends the removed quadrant's horizontal edge).
-        let (strip, rest) = if removed.upper() {
-            let strip = (lo, DVec2::new(hi.x, c.y));
-            let rest = if removed.right() {
-                (DVec2::new(lo.x, c.y), DVec2::new(c.x, hi.y))
-            } else {
-                (c, hi)
-            };
-            (strip, rest)
-        } else {
-            let strip = (DVec2::new(lo.x, c.y), hi);
-            let rest = if removed.right() {
-                (lo, c)
-            } else {
-                (DVec2::new(c.x, lo.y), DVec2::new(hi.x, c.y))
-            };
-            (strip, rest)
-        };
-        let pieces = vec![
-            rect_vertices(strip.0, strip.1),
-            rect_vertices(rest.0, rest.1),
-        ];
-        let area = signed_area(&vertices);
         Ok(Self {
             shape: OutlineShape::LShape {
                 min,
@@ -329,10 +361,8 @@ impl Outline {
                 corner,
                 removed,
             },
-            vertices,
-            area,
-            aabb: Aabb::new(min, max),
-            pieces,
+            polygon: boundary(&l_vertices(min, max, corner, removed))?,
+            pieces: l_pieces(min, max, corner, removed),
         })
     }
 
@@ -356,104 +386,16 @@ impl Outline {
     /// assert!(bowtie.is_err());
     /// ```
     pub fn polygon(vertices: &[DVec2]) -> Result<Self, MeshError> {
-        for (index, v) in vertices.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(MeshError::InvalidOutline {
-                    index,
-                    reason: "vertex is not finite",
-                });
-            }
-        }
-        if vertices.len() < 3 {
-            return Err(MeshError::InvalidOutline {
-                index: vertices.len(),
-                reason: "at least 3 vertices are needed",
-            });
-        }
-        let (lo, hi) = crate::geom::bounds(vertices);
-        let size = (hi - lo).length();
-        let tol = OUTLINE_TOL * size;
-        // (point, index in the input)
-        let mut pts: Vec<(DVec2, usize)> = vertices.iter().copied().zip(0..).collect();
-        pts.dedup_by(|b, a| (b.0 - a.0).length() <= tol);
-        while pts.len() > 1 && (pts[pts.len() - 1].0 - pts[0].0).length() <= tol {
-            pts.pop();
-        }
-        let plain: Vec<DVec2> = pts.iter().map(|p| p.0).collect();
-        let area = signed_area(&plain);
-        if pts.len() < 3 || area.abs() <= tol * size {
-            return Err(MeshError::InvalidOutline {
-                index: 0,
-                reason: "the polygon encloses no area",
-            });
-        }
-        if area < 0.0 {
-            pts.reverse();
-        }
-        // Remove collinear vertices; a fold-back is an error.
-        loop {
-            let n = pts.len();
-            if n < 3 {
-                return Err(MeshError::InvalidOutline {
-                    index: 0,
-                    reason: "fewer than 3 non-collinear vertices",
-                });
-            }
-            let mut removed = false;
-            for k in 0..n {
-                let p = pts[(k + n - 1) % n].0;
-                let c = pts[k].0;
-                let q = pts[(k + 1) % n].0;
-                let (e1, e2) = (c - p, q - c);
-                if cross(e1, e2).abs() <= OUTLINE_TOL * e1.length() * e2.length() {
-                    if e1.dot(e2) < 0.0 {
-                        return Err(MeshError::InvalidOutline {
-                            index: pts[k].1,
-                            reason: "the boundary folds back on itself",
-                        });
-                    }
-                    pts.remove(k);
-                    removed = true;
-                    break;
-                }
-            }
-            if !removed {
-                break;
-            }
-        }
-        let v: Vec<DVec2> = pts.iter().map(|p| p.0).collect();
-        let n = v.len();
-        // Simplicity: no two non-adjacent edges may meet.
-        for i in 0..n {
-            for j in i + 1..n {
-                let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-                if adjacent {
-                    continue;
-                }
-                if segments_meet(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]) {
-                    return Err(MeshError::InvalidOutline {
-                        index: pts[j].1,
-                        reason: "the polygon touches or crosses itself",
-                    });
-                }
-            }
-        }
-        let pieces = convex_decomposition(&v).ok_or(MeshError::InvalidOutline {
+        let polygon = boundary(vertices)?;
+        let pieces = polygon.convex_pieces().ok_or(MeshError::InvalidOutline {
             index: 0,
             reason: "the polygon could not be triangulated",
-        })?;
-        let area = signed_area(&v);
-        let aabb = Aabb::from_points(v.iter().copied()).ok_or(MeshError::InvalidOutline {
-            index: 0,
-            reason: "no vertices",
         })?;
         Ok(Self {
             shape: OutlineShape::Polygon {
                 vertices: vertices.to_vec(),
             },
-            vertices: v,
-            area,
-            aabb,
+            polygon,
             pieces,
         })
     }
@@ -477,7 +419,20 @@ impl Outline {
     /// assert_eq!(r.vertices()[2], DVec2::ONE);
     /// ```
     pub fn vertices(&self) -> &[DVec2] {
-        &self.vertices
+        self.polygon.vertices()
+    }
+
+    /// The outline as a [`SimplePolygon`]: its boundary, area, bounding box, containment
+    /// and distances (e.g. for `dem-homog`'s `SpecimenOutline`, which wraps one).
+    ///
+    /// ```
+    /// # use dem_mesh::{Outline, glam::DVec2};
+    /// let r = Outline::rectangle(DVec2::ZERO, DVec2::new(2.0, 3.0)).unwrap();
+    /// assert_eq!(r.as_simple_polygon().area(), 6.0);
+    /// assert_eq!(r.as_simple_polygon().vertices(), r.vertices());
+    /// ```
+    pub fn as_simple_polygon(&self) -> &SimplePolygon {
+        &self.polygon
     }
 
     /// The enclosed area.
@@ -487,7 +442,7 @@ impl Outline {
     /// assert_eq!(Outline::rectangle(DVec2::ZERO, DVec2::new(2.0, 3.0)).unwrap().area(), 6.0);
     /// ```
     pub fn area(&self) -> f64 {
-        self.area
+        self.polygon.area()
     }
 
     /// The bounding box (for the named [`Side`]s and groups).
@@ -498,7 +453,7 @@ impl Outline {
     /// assert_eq!(r.aabb().max, DVec2::new(2.0, 3.0));
     /// ```
     pub fn aabb(&self) -> Aabb {
-        self.aabb
+        self.polygon.aabb()
     }
 
     /// The convex pieces the outline is cut into for clipping (counter-clockwise, disjoint
@@ -516,7 +471,9 @@ impl Outline {
         &self.pieces
     }
 
-    /// Whether the closed region holds `p` (points on the boundary count as inside).
+    /// Whether the closed region holds `p` (points on the boundary count as inside). A
+    /// rectangle or L-shape is tested exactly against its box (and removed quadrant), a
+    /// polygon by [`SimplePolygon::contains`] (within 10⁻¹² of its size of the boundary).
     ///
     /// ```
     /// # use dem_mesh::{Outline, glam::DVec2};
@@ -526,14 +483,11 @@ impl Outline {
     /// ```
     pub fn contains(&self, p: DVec2) -> bool {
         match &self.shape {
-            OutlineShape::Rectangle { .. } => self.aabb.contains(p),
+            OutlineShape::Rectangle { .. } => self.aabb().contains(p),
             OutlineShape::LShape {
                 corner, removed, ..
-            } => self.aabb.contains(p) && !in_open_quadrant(p, *corner, *removed),
-            OutlineShape::Polygon { .. } => {
-                let tol = OUTLINE_TOL * self.aabb.extent().length();
-                self.pieces.iter().any(|q| convex_contains(q, p, tol))
-            }
+            } => self.aabb().contains(p) && !in_open_quadrant(p, *corner, *removed),
+            OutlineShape::Polygon { .. } => self.polygon.contains(p),
         }
     }
 
@@ -545,11 +499,7 @@ impl Outline {
     /// assert!((r.distance_to_boundary(DVec2::new(0.5, 0.6)) - 0.4).abs() < 1e-15);
     /// ```
     pub fn distance_to_boundary(&self, p: DVec2) -> f64 {
-        let v = &self.vertices;
-        let n = v.len();
-        (0..n)
-            .map(|k| segment_distance(p, v[k], v[(k + 1) % n]))
-            .fold(f64::INFINITY, f64::min)
+        self.polygon.distance_to_boundary(p)
     }
 
     /// The reentrant corner of an L-shape.
@@ -577,13 +527,14 @@ impl Outline {
                 let planes = (0..n)
                     .map(|k| HalfPlane::left_of(q[k], q[(k + 1) % n]))
                     .collect();
-                let (lo, hi) = crate::geom::bounds(&q);
+                let (lo, hi) = bounds(&q);
                 LocalPiece { lo, hi, planes }
             })
             .collect();
-        let extent = self.aabb.max - origin;
-        let low = self.aabb.min - origin;
-        let v = shift(&self.vertices);
+        let aabb = self.aabb();
+        let extent = aabb.max - origin;
+        let low = aabb.min - origin;
+        let v = shift(self.vertices());
         let n = v.len();
         let reflex = (0..n)
             .filter_map(|k| {
@@ -611,7 +562,8 @@ impl Outline {
                 corner: r.corner - origin,
                 removed: r.removed,
             }),
-            pieces_local: self.pieces.iter().map(|q| shift(q)).collect(),
+            polygon: self.polygon.clone(),
+            origin,
         }
     }
 }
@@ -663,7 +615,9 @@ pub(crate) struct LocalOutline {
     /// The reflex vertices of the boundary.
     pub(crate) reflex: Vec<ReflexCorner>,
     reentrant: Option<Reentrant>,
-    pieces_local: Vec<Vec<DVec2>>,
+    /// The outline itself (world coordinates) and where the local frame's origin lies.
+    polygon: SimplePolygon,
+    origin: DVec2,
 }
 
 impl LocalOutline {
@@ -679,164 +633,7 @@ impl LocalOutline {
                         .reentrant
                         .is_some_and(|r| in_open_quadrant(p, r.corner, r.removed))
             }
-            OutlineShape::Polygon { .. } => {
-                let tol = OUTLINE_TOL * (self.extent - self.low).length();
-                self.pieces_local.iter().any(|q| convex_contains(q, p, tol))
-            }
+            OutlineShape::Polygon { .. } => self.polygon.contains(p + self.origin),
         }
-    }
-}
-
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    cross(b - a, c - a)
-}
-
-fn on_segment(a: DVec2, b: DVec2, p: DVec2) -> bool {
-    p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
-}
-
-/// Whether the closed segments `a b` and `c d` share a point.
-fn segments_meet(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
-    let o1 = orient(a, b, c);
-    let o2 = orient(a, b, d);
-    let o3 = orient(c, d, a);
-    let o4 = orient(c, d, b);
-    if ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0))
-        && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))
-    {
-        return true;
-    }
-    (o1 == 0.0 && on_segment(a, b, c))
-        || (o2 == 0.0 && on_segment(a, b, d))
-        || (o3 == 0.0 && on_segment(c, d, a))
-        || (o4 == 0.0 && on_segment(c, d, b))
-}
-
-/// Ear clipping of a counter-clockwise simple polygon without collinear vertices, then the
-/// Hertel–Mehlhorn merge of triangles across diagonals that are not needed for convexity.
-fn convex_decomposition(v: &[DVec2]) -> Option<Vec<Vec<DVec2>>> {
-    let n = v.len();
-    let mut idx: Vec<usize> = (0..n).collect();
-    let mut pieces: Vec<Vec<usize>> = Vec::with_capacity(n);
-    while idx.len() > 3 {
-        let m = idx.len();
-        let mut ear = None;
-        for k in 0..m {
-            let (a, b, c) = (idx[(k + m - 1) % m], idx[k], idx[(k + 1) % m]);
-            if orient(v[a], v[b], v[c]) <= 0.0 {
-                continue;
-            }
-            let blocked = idx.iter().any(|&q| {
-                q != a
-                    && q != b
-                    && q != c
-                    && orient(v[a], v[b], v[q]) >= 0.0
-                    && orient(v[b], v[c], v[q]) >= 0.0
-                    && orient(v[c], v[a], v[q]) >= 0.0
-            });
-            if !blocked {
-                ear = Some(k);
-                break;
-            }
-        }
-        let k = ear?;
-        let m = idx.len();
-        pieces.push(vec![idx[(k + m - 1) % m], idx[k], idx[(k + 1) % m]]);
-        idx.remove(k);
-    }
-    pieces.push(idx);
-
-    // Hertel–Mehlhorn: remove a diagonal when both pieces stay convex.
-    let convex = |p: &[usize]| {
-        let m = p.len();
-        (0..m).all(|k| orient(v[p[(k + m - 1) % m]], v[p[k]], v[p[(k + 1) % m]]) >= 0.0)
-    };
-    loop {
-        let mut merged = false;
-        'outer: for i in 0..pieces.len() {
-            for j in i + 1..pieces.len() {
-                if let Some(u) = merge_indexed(&pieces[i], &pieces[j])
-                    && convex(&u)
-                {
-                    pieces[i] = u;
-                    pieces.remove(j);
-                    merged = true;
-                    break 'outer;
-                }
-            }
-        }
-        if !merged {
-            break;
-        }
-    }
-    Some(
-        pieces
-            .into_iter()
-            .map(|p| {
-                let mut q: Vec<DVec2> = p.iter().map(|&k| v[k]).collect();
-                remove_collinear(&mut q);
-                q
-            })
-            .collect(),
-    )
-}
-
-/// The union of two index polygons sharing the edge `a → b` (in `p`) / `b → a` (in `q`).
-fn merge_indexed(p: &[usize], q: &[usize]) -> Option<Vec<usize>> {
-    let (m, l) = (p.len(), q.len());
-    for s in 0..m {
-        let (a, b) = (p[s], p[(s + 1) % m]);
-        if let Some(t) = (0..l).find(|&t| q[t] == b && q[(t + 1) % l] == a) {
-            // p from b round to a, then q from a (exclusive) round to b (exclusive).
-            let mut u: Vec<usize> = (0..m).map(|k| p[(s + 1 + k) % m]).collect();
-            u.extend((1..l - 1).map(|k| q[(t + 1 + k) % l]));
-            return Some(u);
-        }
-    }
-    None
-}
-
-fn remove_collinear(q: &mut Vec<DVec2>) {
-    let mut k = 0;
-    while q.len() > 3 && k < q.len() {
-        let n = q.len();
-        if orient(q[(k + n - 1) % n], q[k], q[(k + 1) % n]) == 0.0 {
-            q.remove(k);
-        } else {
-            k += 1;
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn decomposition_of_a_comb_is_exact() {
-        let v = [
-            DVec2::new(0.0, 0.0),
-            DVec2::new(5.0, 0.0),
-            DVec2::new(5.0, 3.0),
-            DVec2::new(4.0, 3.0),
-            DVec2::new(4.0, 1.0),
-            DVec2::new(3.0, 1.0),
-            DVec2::new(3.0, 3.0),
-            DVec2::new(2.0, 3.0),
-            DVec2::new(2.0, 1.0),
-            DVec2::new(1.0, 1.0),
-            DVec2::new(1.0, 3.0),
-            DVec2::new(0.0, 3.0),
-        ];
-        let o = Outline::polygon(&v).unwrap();
-        let sum: f64 = o.convex_pieces().iter().map(|q| signed_area(q)).sum();
-        assert!((sum - o.area()).abs() < 1e-12);
-        assert!((o.area() - 11.0).abs() < 1e-12);
-        for q in o.convex_pieces() {
-            let m = q.len();
-            assert!((0..m).all(|k| orient(q[(k + m - 1) % m], q[k], q[(k + 1) % m]) > 0.0));
-        }
-        assert!(o.contains(DVec2::new(0.5, 2.5)));
-        assert!(!o.contains(DVec2::new(1.5, 2.5)));
     }
 }

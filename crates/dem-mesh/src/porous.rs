@@ -7,7 +7,8 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::MeshError;
-use crate::geom::{convex_contains, sin_cos};
+use crate::geom::sin_cos;
+use dem_geom::planar::convex_contains;
 
 /// Angles drawn per particle before a contained particle is left unrotated.
 const MAX_ANGLE_DRAWS: usize = 32;
