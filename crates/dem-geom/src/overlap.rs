@@ -53,7 +53,7 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use crate::planar::cross;
+use crate::planar::{cross, signed_area};
 use crate::{ConvexPolygon, MAX_VERTICES, Pose};
 
 /// Capacity of the work arrays: every edge of both polygons.
@@ -252,15 +252,7 @@ impl OverlapPolygon {
     /// assert_eq!(OverlapPolygon::default().area(), 0.0);
     /// ```
     pub fn area(&self) -> f64 {
-        let v = &self.vertices;
-        if v.len() < 3 {
-            return 0.0;
-        }
-        let o = v[0];
-        (1..v.len() - 1)
-            .map(|k| cross(v[k] - o, v[k + 1] - o))
-            .sum::<f64>()
-            * 0.5
+        signed_area(&self.vertices)
     }
 
     /// All crossings of the two boundaries, counter-clockwise.

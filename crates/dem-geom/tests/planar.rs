@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{clip_reference, shoelace};
+use common::{Rng, clip_reference, points, shoelace};
 use dem_geom::glam::DVec2;
 use dem_geom::planar::{
     CleanUp, CleanUpError, HalfPlane, clean_vertices, clip_convex, clip_half_plane,
@@ -11,27 +11,6 @@ use dem_geom::planar::{
     signed_area,
 };
 use dem_geom::{ConvexPolygon, MAX_INPUT_VERTICES, MAX_VERTICES, PolygonError};
-
-/// A small deterministic generator (xorshift64*), so that the tests need no seed handling.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.uniform()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        ((self.uniform() * n as f64) as usize).min(n - 1)
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        self.uniform() < p
-    }
-}
 
 /// The body of `ConvexPolygon::new_placed` before the planar module (O(n²) clean-up):
 /// vertices about the centroid, area, polar moment, bounding radius and the centroid.
@@ -392,13 +371,7 @@ fn the_input_bound_is_usable() {
 #[test]
 fn clean_up_names_the_offending_vertex() {
     // A spike: the boundary goes out to (3, 0) and straight back.
-    let spike = [
-        DVec2::ZERO,
-        DVec2::new(2.0, 0.0),
-        DVec2::new(3.0, 0.0),
-        DVec2::new(2.0, 0.0),
-        DVec2::new(2.0, 2.0),
-    ];
+    let spike = points(&[(0.0, 0.0), (2.0, 0.0), (3.0, 0.0), (2.0, 0.0), (2.0, 2.0)]);
     assert_eq!(
         clean_vertices(&spike, &CleanUp::SIMPLE),
         Err(CleanUpError::FoldsBack { index: 2 })
@@ -413,12 +386,7 @@ fn clean_up_names_the_offending_vertex() {
         })
     );
     // Collinear points only: three distinct points on a line enclose nothing.
-    let line = [
-        DVec2::ZERO,
-        DVec2::X,
-        DVec2::new(2.0, 0.0),
-        DVec2::new(3.0, 0.0),
-    ];
+    let line = points(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0)]);
     assert!(matches!(
         clean_vertices(&line, &CleanUp::SIMPLE),
         Err(CleanUpError::ZeroArea { .. })
@@ -429,14 +397,14 @@ fn clean_up_names_the_offending_vertex() {
 /// vertices of an L with midpoints on every edge, by the formula of the L.
 #[test]
 fn simple_clean_up_keeps_reflex_vertices() {
-    let l = [
-        DVec2::ZERO,
-        DVec2::new(2.0, 0.0),
-        DVec2::new(2.0, 1.0),
-        DVec2::new(1.0, 1.0),
-        DVec2::new(1.0, 2.0),
-        DVec2::new(0.0, 2.0),
-    ];
+    let l = points(&[
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 2.0),
+        (0.0, 2.0),
+    ]);
     let mut v = Vec::new();
     for k in 0..6 {
         v.push(l[k]);

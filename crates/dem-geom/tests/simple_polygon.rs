@@ -1,24 +1,12 @@
 //! Simple polygons: validation, containment and distances against closed forms and an
 //! independent winding number, convex pieces that tile the polygon, serde.
 
+mod common;
+
+use common::{Rng, points};
 use dem_geom::glam::DVec2;
 use dem_geom::planar::{CleanUpError, convex_contains, signed_area};
 use dem_geom::{SimplePolygon, SimplePolygonError};
-
-/// xorshift64*, so that the tests need no seed handling.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.uniform()
-    }
-}
 
 /// The winding number of the closed polygon `v` about `p` by summing the angles its edges
 /// subtend (independent of the crossing rule of the library).
@@ -33,16 +21,17 @@ fn winding_number(v: &[DVec2], p: DVec2) -> i64 {
     (total / std::f64::consts::TAU).round() as i64
 }
 
-/// A random star-shaped polygon about `centre` (simple by construction), either winding.
+/// A random polygon star-shaped about `centre` (one vertex in each of n ≥ 4 equal angular
+/// sectors, so no two consecutive vertices are half a turn apart: simple), either winding.
 fn star(rng: &mut Rng, centre: DVec2) -> Vec<DVec2> {
-    let n = 3 + (rng.uniform() * 25.0) as usize;
-    let mut angles: Vec<f64> = (0..n).map(|_| rng.range(0.0, std::f64::consts::TAU)).collect();
-    angles.sort_by(f64::total_cmp);
-    let mut v: Vec<DVec2> = angles
-        .iter()
-        .map(|a| centre + DVec2::from_angle(*a) * rng.range(0.2, 1.0))
+    let n = 4 + rng.below(25);
+    let mut v: Vec<DVec2> = (0..n)
+        .map(|k| {
+            let a = (k as f64 + 0.5 * rng.uniform()) * std::f64::consts::TAU / n as f64;
+            centre + DVec2::from_angle(a) * rng.range(0.2, 1.0)
+        })
         .collect();
-    if rng.uniform() < 0.5 {
+    if rng.chance(0.5) {
         v.reverse();
     }
     v
@@ -85,10 +74,14 @@ fn containment_and_convex_pieces_agree_with_the_winding_number() {
     let mut rng = Rng(0x5eed);
     let mut inside_points = 0;
     for case in 0..300 {
-        let v = star(&mut rng, DVec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)));
+        let centre = DVec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+        let v = star(&mut rng, centre);
         let p = SimplePolygon::new(&v).unwrap();
         assert!(signed_area(p.vertices()) > 0.0);
-        assert!((p.area() - signed_area(&v).abs()).abs() < 1e-12, "case {case}");
+        assert!(
+            (p.area() - signed_area(&v).abs()).abs() < 1e-12,
+            "case {case}"
+        );
         let pieces = p.convex_pieces().unwrap();
         let total: f64 = pieces.iter().map(|q| signed_area(q)).sum();
         assert!((total - p.area()).abs() < 1e-12, "case {case}");
@@ -102,7 +95,8 @@ fn containment_and_convex_pieces_agree_with_the_winding_number() {
         }
         let bb = p.aabb();
         for _ in 0..200 {
-            let x = bb.min + (bb.max - bb.min) * DVec2::new(rng.range(-0.2, 1.2), rng.range(-0.2, 1.2));
+            let x =
+                bb.min + (bb.max - bb.min) * DVec2::new(rng.range(-0.2, 1.2), rng.range(-0.2, 1.2));
             if p.distance_to_boundary(x) < 1e-9 {
                 continue;
             }
@@ -119,48 +113,53 @@ fn containment_and_convex_pieces_agree_with_the_winding_number() {
 #[test]
 fn validation_names_the_problem() {
     // Touches itself at a vertex: (1, 1) is visited twice.
-    let pinched = [
-        DVec2::ZERO,
-        DVec2::new(2.0, 0.0),
-        DVec2::new(1.0, 1.0),
-        DVec2::new(2.0, 2.0),
-        DVec2::new(0.0, 2.0),
-        DVec2::new(1.0, 1.0),
-    ];
+    let pinched = points(&[
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (1.0, 1.0),
+        (2.0, 2.0),
+        (0.0, 2.0),
+        (1.0, 1.0),
+    ]);
     assert!(matches!(
         SimplePolygon::new(&pinched),
         Err(SimplePolygonError::SelfIntersecting { .. })
     ));
     // A spike out and straight back.
-    let spike = [
-        DVec2::ZERO,
-        DVec2::new(2.0, 0.0),
-        DVec2::new(2.0, 1.0),
-        DVec2::new(3.0, 1.0),
-        DVec2::new(2.0, 1.0),
-        DVec2::new(2.0, 2.0),
-    ];
+    let spike = points(&[
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (3.0, 1.0),
+        (2.0, 1.0),
+        (2.0, 2.0),
+    ]);
     let e = SimplePolygon::new(&spike).unwrap_err();
-    assert_eq!(e, SimplePolygonError::Vertices(CleanUpError::FoldsBack { index: 3 }));
+    assert_eq!(
+        e,
+        SimplePolygonError::Vertices(CleanUpError::FoldsBack { index: 3 })
+    );
     assert_eq!(e.vertex(), Some(3));
     let nan = [DVec2::ZERO, DVec2::X, DVec2::new(f64::NAN, 1.0)];
     assert!(matches!(
         SimplePolygon::new(&nan),
-        Err(SimplePolygonError::Vertices(CleanUpError::NonFiniteVertex { index: 2, .. }))
+        Err(SimplePolygonError::Vertices(
+            CleanUpError::NonFiniteVertex { index: 2, .. }
+        ))
     ));
     assert!(SimplePolygon::new(&[DVec2::ZERO, DVec2::X, DVec2::new(3.0, 0.0)]).is_err());
     // A slit of width 2·10⁻⁹ down from the top: its sides nearly touch, but it is simple.
     let (l, r) = (1.5 - 1e-9, 1.5 + 1e-9);
-    let slit = [
-        DVec2::ZERO,
-        DVec2::new(3.0, 0.0),
-        DVec2::new(3.0, 2.0),
-        DVec2::new(r, 2.0),
-        DVec2::new(r, 1.0),
-        DVec2::new(l, 1.0),
-        DVec2::new(l, 2.0),
-        DVec2::new(0.0, 2.0),
-    ];
+    let slit = points(&[
+        (0.0, 0.0),
+        (3.0, 0.0),
+        (3.0, 2.0),
+        (r, 2.0),
+        (r, 1.0),
+        (l, 1.0),
+        (l, 2.0),
+        (0.0, 2.0),
+    ]);
     let p = SimplePolygon::new(&slit).unwrap();
     assert_eq!(p.vertices().len(), 8);
     assert!(!p.contains(DVec2::new(1.5, 1.5))); // in the slit, 10⁻⁹ from both sides
@@ -170,7 +169,12 @@ fn validation_names_the_problem() {
 
 #[test]
 fn the_winding_is_normalised_and_duplicates_dropped() {
-    let ccw = [DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(2.0, 1.0), DVec2::new(0.0, 1.0)];
+    let ccw = [
+        DVec2::ZERO,
+        DVec2::new(2.0, 0.0),
+        DVec2::new(2.0, 1.0),
+        DVec2::new(0.0, 1.0),
+    ];
     let mut cw: Vec<DVec2> = ccw.iter().rev().copied().collect();
     cw.insert(2, cw[1]);
     cw.insert(1, (cw[0] + cw[1]) * 0.5);
@@ -187,14 +191,14 @@ fn the_winding_is_normalised_and_duplicates_dropped() {
 
 #[test]
 fn serde_validates_on_the_way_in() {
-    let l = SimplePolygon::new(&[
-        DVec2::ZERO,
-        DVec2::new(2.0, 0.0),
-        DVec2::new(2.0, 1.0),
-        DVec2::new(1.0, 1.0),
-        DVec2::new(1.0, 2.0),
-        DVec2::new(0.0, 2.0),
-    ])
+    let l = SimplePolygon::new(&points(&[
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 2.0),
+        (0.0, 2.0),
+    ]))
     .unwrap();
     let json = serde_json::to_string(&l).unwrap();
     let back: SimplePolygon = serde_json::from_str(&json).unwrap();

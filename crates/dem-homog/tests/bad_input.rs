@@ -216,4 +216,12 @@ fn bad_outlines() {
         SpecimenOutline::rectangle(DVec2::ZERO, DVec2::new(1.0, 0.0)),
         Err(HomogError::OutlineDegenerate { .. })
     ));
+    // The edge from vertex 1 crosses the closing edge from vertex 3.
+    let crossed = [(0.0, 0.0), (3.0, 0.0), (0.0, 2.0), (1.0, 3.0)].map(|(x, y)| DVec2::new(x, y));
+    let e = SpecimenOutline::polygon(&crossed).unwrap_err();
+    assert!(
+        matches!(&e, HomogError::Outline(p) if p.vertex() == Some(3)),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("crosses itself"), "{e}");
 }

@@ -74,6 +74,13 @@ fn polygons_are_normalised_and_validated() {
             DVec2::new(0.0, 1.0),
         ],
         vec![DVec2::ZERO, DVec2::X, DVec2::new(f64::NAN, 1.0)],
+        // The edge from vertex 1 crosses the closing edge from vertex 3.
+        vec![
+            DVec2::ZERO,
+            DVec2::new(3.0, 0.0),
+            DVec2::Y * 2.0,
+            DVec2::new(1.0, 3.0),
+        ],
         // Touches itself at a vertex.
         vec![
             DVec2::ZERO,
@@ -92,6 +99,61 @@ fn polygons_are_normalised_and_validated() {
             "{bad:?}"
         );
     }
+}
+
+/// Every outline is a simple polygon with the same boundary, area and box, and the
+/// reasons of the errors name the vertex.
+#[test]
+fn outlines_are_simple_polygons() {
+    let l = Outline::l_shape(
+        DVec2::ZERO,
+        DVec2::new(0.5, 0.4),
+        DVec2::new(0.3, 0.1),
+        Quadrant::LowerRight,
+    )
+    .unwrap();
+    let p = l.as_simple_polygon();
+    assert_eq!(p.vertices(), l.vertices());
+    assert_eq!(p.area(), l.area());
+    assert_eq!(p.aabb(), l.aabb());
+    assert!((p.area() - (0.2 - 0.2 * 0.1)).abs() < 1e-15);
+    let again = Outline::polygon(l.vertices()).unwrap();
+    assert_eq!(again.vertices(), l.vertices());
+    for probe in [
+        DVec2::new(0.1, 0.05),
+        DVec2::new(0.45, 0.05),
+        DVec2::new(0.45, 0.3),
+    ] {
+        assert_eq!(again.contains(probe), l.contains(probe), "{probe:?}");
+        assert_eq!(
+            again.distance_to_boundary(probe),
+            l.distance_to_boundary(probe)
+        );
+    }
+    let spike = [
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (3.0, 1.0),
+        (2.0, 1.0),
+        (2.0, 2.0),
+    ]
+    .map(|(x, y)| DVec2::new(x, y));
+    assert_eq!(
+        Outline::polygon(&spike),
+        Err(MeshError::InvalidOutline {
+            index: 3,
+            reason: "the boundary folds back on itself"
+        })
+    );
+    let crossed = [(0.0, 0.0), (3.0, 0.0), (0.0, 2.0), (1.0, 3.0)].map(|(x, y)| DVec2::new(x, y));
+    assert_eq!(
+        Outline::polygon(&crossed),
+        Err(MeshError::InvalidOutline {
+            index: 3,
+            reason: "the polygon touches or crosses itself"
+        })
+    );
 }
 
 #[test]

@@ -43,15 +43,39 @@ pub fn clip_reference(subject: &[DVec2], clipper: &[DVec2]) -> Vec<(DVec2, Optio
     poly
 }
 
+/// The signed area by the shoelace formula about the first vertex.
 pub fn shoelace(v: &[DVec2]) -> f64 {
-    if v.len() < 3 {
-        return 0.0;
+    dem_geom::planar::signed_area(v)
+}
+
+/// Points from coordinate pairs: vertex lists written compactly.
+pub fn points(xy: &[(f64, f64)]) -> Vec<DVec2> {
+    xy.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
+}
+
+/// A small deterministic generator (xorshift64*), so that the tests need no seed handling.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
     }
-    let o = v[0];
-    (1..v.len() - 1)
-        .map(|k| cross(v[k] - o, v[k + 1] - o))
-        .sum::<f64>()
-        * 0.5
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+    /// Uniform in 0..n.
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.uniform() * n as f64) as usize).min(n - 1)
+    }
+    /// True with probability `p`.
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.uniform() < p
+    }
 }
 
 /// Reference area of A ∩ B and the contact line vector S (outward normals × lengths of the
