@@ -397,14 +397,7 @@ fn clean_up_names_the_offending_vertex() {
 /// vertices of an L with midpoints on every edge, by the formula of the L.
 #[test]
 fn simple_clean_up_keeps_reflex_vertices() {
-    let l = points(&[
-        (0.0, 0.0),
-        (2.0, 0.0),
-        (2.0, 1.0),
-        (1.0, 1.0),
-        (1.0, 2.0),
-        (0.0, 2.0),
-    ]);
+    let l = common::l_shape();
     let mut v = Vec::new();
     for k in 0..6 {
         v.push(l[k]);

@@ -191,15 +191,7 @@ fn the_winding_is_normalised_and_duplicates_dropped() {
 
 #[test]
 fn serde_validates_on_the_way_in() {
-    let l = SimplePolygon::new(&points(&[
-        (0.0, 0.0),
-        (2.0, 0.0),
-        (2.0, 1.0),
-        (1.0, 1.0),
-        (1.0, 2.0),
-        (0.0, 2.0),
-    ]))
-    .unwrap();
+    let l = SimplePolygon::new(&common::l_shape()).unwrap();
     let json = serde_json::to_string(&l).unwrap();
     let back: SimplePolygon = serde_json::from_str(&json).unwrap();
     assert_eq!(back, l);

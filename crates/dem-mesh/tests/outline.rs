@@ -130,13 +130,14 @@ fn outlines_are_simple_polygons() {
             l.distance_to_boundary(probe)
         );
     }
+    // A spike out along y = 1 and straight back.
     let spike = [
         (0.0, 0.0),
-        (2.0, 0.0),
-        (2.0, 1.0),
-        (3.0, 1.0),
-        (2.0, 1.0),
-        (2.0, 2.0),
+        (4.0, 0.0),
+        (4.0, 1.0),
+        (6.0, 1.0),
+        (4.0, 1.0),
+        (4.0, 3.0),
     ]
     .map(|(x, y)| DVec2::new(x, y));
     assert_eq!(

@@ -53,6 +53,18 @@ pub fn points(xy: &[(f64, f64)]) -> Vec<DVec2> {
     xy.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
 }
 
+/// The L of the tests: the 2 × 2 square without its upper-right unit quadrant, CCW.
+pub fn l_shape() -> Vec<DVec2> {
+    points(&[
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 2.0),
+        (0.0, 2.0),
+    ])
+}
+
 /// A small deterministic generator (xorshift64*), so that the tests need no seed handling.
 pub struct Rng(pub u64);
 
