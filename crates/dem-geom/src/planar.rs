@@ -133,7 +133,8 @@ pub fn convex_hull_indices(points: &[DVec2]) -> Vec<usize> {
 
 /// The convex hull of `points`, counter-clockwise from the lowest-leftmost point, without
 /// repeated points or collinear points on the hull's edges (Andrew's monotone chain,
-/// O(n log n)). Fewer than three distinct points are returned sorted by x, then y.
+/// O(n log n)). Fewer than three distinct points are returned sorted by x, then y; points
+/// all on one line give its two ends.
 ///
 /// ```
 /// use dem_geom::planar::{convex_hull, signed_area};
@@ -143,6 +144,8 @@ pub fn convex_hull_indices(points: &[DVec2]) -> Vec<usize> {
 /// assert_eq!(hull, vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y]);
 /// assert_eq!(signed_area(&hull), 1.0);
 /// assert_eq!(convex_hull(&[DVec2::X, DVec2::ZERO, DVec2::X]), vec![DVec2::ZERO, DVec2::X]);
+/// let line = [DVec2::ZERO, DVec2::new(2.0, 2.0), DVec2::ONE];
+/// assert_eq!(convex_hull(&line), vec![DVec2::ZERO, DVec2::new(2.0, 2.0)]);
 /// ```
 pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
     let mut pts = points.to_vec();
