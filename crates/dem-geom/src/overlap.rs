@@ -555,6 +555,19 @@ enum Parallel {
     Merge,
 }
 
+/// Whether `l` runs against `m` (their directions opposite, parallel to round-off) with no
+/// room between them: the region on the left of both is empty, or a strip narrower than
+/// `coincident` — the shared edge of two cells of a tessellation, say. Their intersection
+/// point is then ill-defined anywhere along them, so neither may be dropped for it.
+#[inline]
+fn facing_without_room(m: &Line, l: &Line, coincident: f64) -> bool {
+    let c = cross(m.d, l.d);
+    let (lm, ll) = (m.d.length_squared(), l.d.length_squared());
+    m.d.dot(l.d) < 0.0
+        && c * c <= PARALLEL_TOL * PARALLEL_TOL * lm * ll
+        && cross(l.d, m.p - l.p) <= coincident * ll.sqrt()
+}
+
 /// Compares two lines that may be parallel and point the same way.
 #[inline]
 fn compare_parallel(old: &Line, new: &Line, coincident: f64, sides_differ: bool) -> Parallel {
@@ -694,19 +707,27 @@ impl<const N: usize> HalfPlanes<N> {
                 Parallel::ReplaceOld => self.len -= 1,
             }
         }
+        // A line the new one faces with no room between is not made redundant by it: the
+        // two leave no interior (round-off may put their common corner on either side).
         while self.len >= 2 && l.outside(self.vtx[self.head + self.len - 1]) {
+            if facing_without_room(self.line_at(self.head + self.len - 1), &l, coincident) {
+                return false;
+            }
             self.len -= 1;
         }
         while self.len >= 2 && l.outside(self.vtx[self.head + 1]) {
+            if facing_without_room(self.line_at(self.head), &l, coincident) {
+                return false;
+            }
             self.head += 1;
             self.len -= 1;
         }
         let pos = self.head + self.len;
         if self.len > 0 {
             let back = *self.line_at(pos - 1);
-            if cross(back.d, l.d) <= 0.0 {
-                // After the pops the new line turns by half a turn or more from the
-                // last: the region left has no interior.
+            // After the pops the new line turns by half a turn or more from the last, or
+            // faces it with no room between: the region left has no interior.
+            if cross(back.d, l.d) <= 0.0 || facing_without_room(&back, &l, coincident) {
                 return false;
             }
             self.vtx[pos] = back.intersect(&l);
@@ -753,10 +774,16 @@ impl<const N: usize> HalfPlanes<N> {
                 }
             }
             if self.len >= 3 && self.line_at(front).outside(self.vtx[back]) {
+                if facing_without_room(self.line_at(back), self.line_at(front), coincident) {
+                    return false;
+                }
                 self.len -= 1;
                 continue;
             }
             if self.len >= 3 && self.line_at(back).outside(self.vtx[front + 1]) {
+                if facing_without_room(self.line_at(front), self.line_at(back), coincident) {
+                    return false;
+                }
                 self.head += 1;
                 self.len -= 1;
                 continue;
