@@ -27,7 +27,9 @@
 //! strength times a factor uniform in [0.9, 1.1] per interface, φ = 26.6°, γ = 10°,
 //! ψ = 0; bond/matrix ratios k_n 0.1, k_t 0.4, strength 0.25; aggregate/matrix k 2.8,
 //! strength 100; ρ = 2500 kg/m³; broken interfaces hand over to eq. 5 + eq. 8 contact with
-//! E_0 = 1e9 Pa, no damping and no friction; Δt = 5e-7 s; velocity Verlet.
+//! E_0 = 1e9 Pa, no damping and no friction; Δt = 4e-7 s (below the step estimate of every
+//! sample: at 5e-7 s one of the seven had a locally unstable cell that broke its
+//! interfaces); velocity Verlet.
 //!
 //! It writes, per sample, `sample_K.csv` (strain, stress, broken interfaces), and
 //! `stress_strain.csv` (every sample and their mean on a common strain grid),
@@ -102,7 +104,7 @@ fn options() -> Result<Options, String> {
 
 /// Side of the specimen (m).
 const SIZE: f64 = 0.1;
-const DT: f64 = 5e-7;
+const DT: f64 = 4e-7;
 /// Time over which the platen's speed ramps up (s).
 const RAMP_TIME: f64 = 1e-3;
 // Walls, in the order they are added.

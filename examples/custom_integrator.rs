@@ -116,10 +116,10 @@ mod tests {
     fn free_flight_follows_the_methods_own_closed_form() {
         // v_n = −n·g·Δt and y_n = y₀ − g·Δt²·n(n+1)/2: exact for symplectic Euler under a
         // constant force, so the simulation must reproduce it to round-off.
-        let dt = 1e-4;
+        let dt = 1e-5;
         let mut sim = scene(SymplecticEuler, dt).unwrap();
         let y0 = sim.position(0).y;
-        let n = 200u64;
+        let n = 2000u64;
         sim.run(n, &mut ()).unwrap();
         let nf = n as f64;
         assert!((sim.velocity(0).y + nf * G * dt).abs() < 1e-12);
@@ -138,7 +138,7 @@ mod tests {
             sim.run((t / dt).round() as u64, &mut ()).unwrap();
             0.5 * sim.velocity(0).length_squared() + G * sim.position(0).y - e0
         };
-        for dt in [1e-4, 5e-5] {
+        for dt in [1e-5, 5e-6] {
             let expected = -0.5 * G * G * dt * t;
             assert!(
                 (error(dt) - expected).abs() < 1e-9 * expected.abs().max(1.0),

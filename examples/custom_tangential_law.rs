@@ -75,7 +75,7 @@ struct Slide {
 /// Launches the block at `speed` along the floor and lets it come to rest.
 fn slide(speed: f64) -> Result<Slide, DemError> {
     // Eq. 7 with k = E·w² = 1.6e8 N/m for the flat contact, damped at ζ ≈ 0.2.
-    let law = Composite::new(FengOwen::new(1e11, 5e3)?, SmoothCoulomb::new(MU, 1e-4)?);
+    let law = Composite::new(FengOwen::new(1e11, 5e3)?, SmoothCoulomb::new(MU, 1e-3)?);
     let block = ConvexPolygon::rectangle(WIDTH, HEIGHT)?;
     let start = DVec2::new(0.0, 0.5 * HEIGHT - 1e-7);
     let mut sim = Simulation::builder(law)
@@ -85,6 +85,9 @@ fn slide(speed: f64) -> Result<Slide, DemError> {
         )
         .wall(Wall::half_plane(DVec2::ZERO, DVec2::Y)?)
         .gravity(DVec2::new(0.0, -G))
+        // Smoothed friction is a stiff dashpot near zero speed (slope μ·f_n/v₀): velocity
+        // Verlet takes it at this step, where the Gear corrector would not.
+        .integrator(VelocityVerlet)
         .dt(DT)
         .build()?;
     let limit = (2.0 * speed / (MU * G) / DT) as u64;
@@ -138,7 +141,7 @@ mod tests {
     fn the_block_stops_after_the_coulomb_distance() {
         let speed = 0.3;
         let s = slide(speed).unwrap();
-        // v²/(2μg) = 15.3 mm, in v/(μg) = 0.102 s. The smoothing (v₀ = 0.1 mm/s) and the
+        // v²/(2μg) = 15.3 mm, in v/(μg) = 0.102 s. The smoothing (v₀ = 1 mm/s) and the
         // stop criterion (v < 0.3 mm/s) leave well under 0.1 % of it; the block's slight
         // tilt and the normal dashpot under 1 %.
         let expected = speed * speed / (2.0 * MU * G);

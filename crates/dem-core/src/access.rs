@@ -56,7 +56,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1.0);
     /// let sim = Simulation::builder(law).particle(p)
     ///     .wall(Wall::half_plane(DVec2::new(0.0, -1.0), DVec2::Y).unwrap())
-    ///     .dt(1e-3).build().unwrap();
+    ///     .dt(1e-6).build().unwrap();
     /// assert_eq!(sim.wall_displacement(0), DVec2::ZERO);
     /// ```
     pub fn wall_displacement(&self, w: usize) -> DVec2 {
@@ -72,7 +72,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     /// let mut sim = Simulation::builder(law).particle(p)
     ///     .moving_wall(Wall::half_plane(DVec2::new(0.0, -1.0), DVec2::Y).unwrap(),
     ///            WallMotion::Velocity(DVec2::Y))
-    ///     .dt(1e-3).build().unwrap();
+    ///     .dt(1e-6).build().unwrap();
     /// sim.step().unwrap();
     /// assert_eq!(sim.wall_velocity(0), DVec2::Y);
     /// ```
@@ -109,7 +109,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     /// let sim = Simulation::builder(law).particle(p)
     ///     .wall(Wall::half_plane(DVec2::new(0.0, -0.5), DVec2::Y).unwrap())
     ///     .wall(Wall::half_plane(DVec2::new(0.0, 0.5), -DVec2::Y).unwrap())
-    ///     .dt(1e-3).build().unwrap();
+    ///     .dt(1e-6).build().unwrap();
     /// assert_eq!(sim.wall_separation(0, 1), 1.0);
     /// ```
     pub fn wall_separation(&self, a: usize, b: usize) -> f64 {
@@ -235,7 +235,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     /// let sim = Simulation::builder(law)
     ///     .particles(specimen.cells().iter().map(|c| Particle::new(c.polygon.clone(), c.pose(), 3300.0)))
     ///     .cohesion(model, bonds)
-    ///     .dt(1e-4)
+    ///     .integrator(VelocityVerlet)
+    ///     .dt(1e-6)
     ///     .build()
     ///     .unwrap();
     /// assert_eq!(sim.bond_states().count(), specimen.adjacency().len());

@@ -17,7 +17,7 @@ use crate::energy::{EnergyBook, gravity_potential};
 use crate::particle::free_part;
 use crate::scene::{Scene, Settled};
 use crate::walls::Walls;
-use crate::{BackgroundPlate, DemError, Motion, Particle, Simulation, WallMotion};
+use crate::{BackgroundPlate, DemError, Motion, Particle, Simulation, StepEstimate, WallMotion};
 
 impl<C: ContactLaw> Simulation<C> {
     /// Starts building a simulation with contact law `law`, no cohesion and the Gear
@@ -124,9 +124,9 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationBuilder<C, B, I> 
     /// let mut sim = Simulation::builder(law).particle(p)
     ///     .moving_wall(Wall::half_plane(DVec2::new(0.0, 0.05), -DVec2::Y).unwrap(),
     ///            WallMotion::Velocity(DVec2::new(0.0, -0.01)))
-    ///     .dt(1e-3).build().unwrap();
+    ///     .dt(1e-5).build().unwrap();
     /// sim.run(10, &mut ()).unwrap();
-    /// assert!((sim.wall_displacement(0).y + 1e-4).abs() < 1e-15);
+    /// assert!((sim.wall_displacement(0).y + 1e-6).abs() < 1e-18);
     /// ```
     pub fn moving_wall(mut self, wall: Wall, motion: WallMotion) -> Self {
         self.scene.walls.push(wall);
@@ -297,6 +297,57 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationBuilder<C, B, I> 
         self
     }
 
+    /// Builds without checking Δt against the scene's stable step: for an expert who knows
+    /// the estimate is pessimistic for this scene (it anticipates contacts that may never
+    /// form), or who wants to watch an instability. Also turns the check of
+    /// [`Simulation::set_dt`] off.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1000.0);
+    /// let b = Simulation::builder(law).particle(p)
+    ///     .wall(Wall::half_plane(DVec2::new(0.0, -0.1), DVec2::Y).unwrap())
+    ///     .integrator(VelocityVerlet)
+    ///     .dt(1.0);
+    /// assert!(matches!(b.clone().build(), Err(DemError::TimeStepTooLarge { .. })));
+    /// assert!(b.unchecked_dt().build().is_ok());
+    /// ```
+    pub fn unchecked_dt(mut self) -> Self {
+        self.scene.check_dt = false;
+        self
+    }
+
+    /// The largest stable time step of the scene as built so far, before it is built (see
+    /// [`Simulation::stable_dt`]); the time step need not be set yet.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// let square = ConvexPolygon::rectangle(0.01, 0.01).unwrap();
+    /// let builder = Simulation::builder(law)
+    ///     .particle(Particle::new(square, Pose::default(), 1000.0))
+    ///     .wall(Wall::half_plane(DVec2::new(0.0, -0.1), DVec2::Y).unwrap())
+    ///     .integrator(VelocityVerlet);
+    /// let estimate = builder.stable_dt().unwrap();
+    /// // One wall to touch: a face contact of k = E·b² = 1e6 N/m on a 0.1 kg square.
+    /// assert!((estimate.dt - 2.0 / (1e6f64 / 0.1).sqrt()).abs() < 1e-3 * estimate.dt);
+    /// let sim = builder.dt(0.2 * estimate.dt).build().unwrap();
+    /// assert_eq!(sim.stable_dt().dt, estimate.dt);
+    /// ```
+    pub fn stable_dt(&self) -> Result<StepEstimate, DemError>
+    where
+        C: Clone,
+        B: Clone,
+        I: Clone,
+    {
+        let mut probe = self.clone().unchecked_dt();
+        if probe.scene.dt.is_none() {
+            probe.scene.dt = Some(1e-6);
+        }
+        Ok(probe.build()?.stable_dt())
+    }
+
     /// Validates everything, computes the forces at t = 0 and returns the simulation.
     ///
     /// ```
@@ -402,7 +453,9 @@ fn assemble<C: ContactLaw, B: CohesionModel, I: Integrator>(
         bonds: BondSet::new(bonds),
         energy,
         parallel: scene.parallel,
+        check_dt: scene.check_dt,
     };
+    sim.check_dt(settled.dt)?;
     sim.start()?;
     Ok(sim)
 }

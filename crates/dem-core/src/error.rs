@@ -6,6 +6,8 @@ use dem_geom::{InvalidValue, PolygonError, WallError};
 use dem_homog::HomogError;
 use dem_mesh::MeshError;
 
+use crate::StepEstimate;
+
 /// Everything that can go wrong when a scene is made, built, stepped or observed. Each
 /// variant names the offending parameter, particle or bond and its value.
 ///
@@ -83,6 +85,18 @@ pub enum DemError {
     /// The homogenization refused its input.
     #[error(transparent)]
     Homog(#[from] HomogError),
+    /// The time step is beyond the largest stable step of the scene's stiffest mode
+    /// ([`Simulation::stable_dt`](crate::Simulation::stable_dt)).
+    #[error(
+        "Δt = {dt} s exceeds the largest stable step {estimate}; reduce Δt, or build with \
+         SimulationBuilder::unchecked_dt to go past the check"
+    )]
+    TimeStepTooLarge {
+        /// The time step asked for (s in SI).
+        dt: f64,
+        /// The estimate it exceeds, with the mode that sets it.
+        estimate: StepEstimate,
+    },
     /// The state became non-finite: the time step is too large for the stiffness, or the
     /// setup lets particles fly apart.
     #[error(

@@ -95,6 +95,7 @@ mod observer;
 mod particle;
 mod scene;
 mod sim;
+pub mod step_estimate;
 mod view;
 mod walls;
 
@@ -115,6 +116,7 @@ pub use homogenize::snapshot;
 pub use observer::{Every, Flow, Observer, Outcome};
 pub use particle::{Motion, Particle};
 pub use sim::Simulation;
+pub use step_estimate::{ModeMotion, ModeSource, StepEstimate};
 pub use view::{BondEvent, BondInfo, ContactInfo, SimulationView};
 pub use walls::{Servo, ServoTarget, WallMotion};
 
@@ -135,6 +137,6 @@ pub mod prelude {
     pub use crate::integrate::{GearPc5, Integrator, VelocityVerlet};
     pub use crate::{
         BackgroundPlate, DemError, EnergyLedger, Every, Flow, Motion, Observer, Particle,
-        PlatePressure, Servo, ServoTarget, Simulation, SimulationView, WallMotion,
+        PlatePressure, Servo, ServoTarget, Simulation, SimulationView, StepEstimate, WallMotion,
     };
 }

@@ -14,6 +14,33 @@ use crate::{DemError, Motion, Simulation, WallMotion};
 const OWNER: &str = "Simulation";
 
 impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
+    /// Changes the time step from the next step on (s in SI, > 0), checked against the
+    /// stable step ([`stable_dt`](Self::stable_dt)) unless the simulation was built with
+    /// [`unchecked_dt`](crate::SimulationBuilder::unchecked_dt). The integrators keep their
+    /// history across the change (see [`GearPc5`](crate::integrate::GearPc5), "Changing
+    /// Δt"). Nothing is changed on an error.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1000.0);
+    /// let mut sim = Simulation::builder(law).particle(p)
+    ///     .wall(Wall::half_plane(DVec2::new(0.0, -0.1), DVec2::Y).unwrap())
+    ///     .integrator(VelocityVerlet)
+    ///     .dt(1e-6).build().unwrap();
+    /// sim.set_dt(2e-6).unwrap();
+    /// assert_eq!(sim.dt(), 2e-6);
+    /// assert!(matches!(sim.set_dt(1.0), Err(DemError::TimeStepTooLarge { .. })));
+    /// assert!(sim.set_dt(-1.0).is_err());
+    /// assert_eq!(sim.dt(), 2e-6);
+    /// ```
+    pub fn set_dt(&mut self, dt: f64) -> Result<(), DemError> {
+        InvalidValue::positive(OWNER, "dt", dt)?;
+        self.check_dt(dt)?;
+        self.clock.dt = dt;
+        Ok(())
+    }
+
     /// Changes how wall `w` moves from the next step on (e.g. to ramp a platen's speed). A
     /// servo set here starts with a zero integral.
     ///
@@ -23,7 +50,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1.0);
     /// let mut sim = Simulation::builder(law).particle(p)
     ///     .wall(Wall::half_plane(DVec2::new(0.0, -1.0), DVec2::Y).unwrap())
-    ///     .dt(1e-3).build().unwrap();
+    ///     .dt(1e-6).build().unwrap();
     /// sim.set_wall_motion(0, WallMotion::Velocity(DVec2::new(0.0, 0.5))).unwrap();
     /// assert!(sim.set_wall_motion(0, WallMotion::Velocity(DVec2::NAN)).is_err());
     /// ```

@@ -23,6 +23,8 @@ pub(crate) struct Scene {
     pub skin: Option<f64>,
     pub levels: Levels,
     pub parallel: bool,
+    /// Whether Δt is checked against the stable step.
+    pub check_dt: bool,
 }
 
 impl Default for Scene {
@@ -38,6 +40,7 @@ impl Default for Scene {
             skin: None,
             levels: Levels::Single,
             parallel: true,
+            check_dt: true,
         }
     }
 }

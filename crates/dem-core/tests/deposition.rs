@@ -22,7 +22,8 @@ fn porous_specimen_is_deposited_and_cut() {
         .collect();
     let solid: f64 = particles.iter().map(|p| p.shape.area()).sum();
     // Soft contacts and a coarse step for speed: E_n = 1e7 Pa resolves a contact of these
-    // 0.1–0.3 g particles with tens of steps at Δt = 1e-5 s; friction lets the pile stop.
+    // particles with tens of steps at Δt = 5e-6 s, half the step the Gear corrector
+    // allows the smallest of them in a dense pack; friction lets the pile stop.
     let law = Composite::new(
         TillemansHerrmann::new(1e7, 2e3).unwrap(),
         CoulombSpring::new(5e6, 0.5).unwrap(),
@@ -32,7 +33,7 @@ fn porous_specimen_is_deposited_and_cut() {
     let dep = Deposition {
         left: 0.0,
         right: width,
-        dt: 1e-5,
+        dt: 5e-6,
         max_time: 1.5,
         rest_fraction: 1e-5,
         check_every: 500,

@@ -9,7 +9,7 @@
 //!
 //! with the force evaluated where the integrator evaluates it (the predicted position and
 //! velocity), so the largest stable step of a scene is set by the largest ω and γ among
-//! its modes. [`Integrator::stable_step`](crate::Integrator::stable_step) answers that for
+//! its modes. [`Integrator::stable_step`] answers that for
 //! one (ω, γ):
 //!
 //! * [`VelocityVerlet`](crate::VelocityVerlet) in closed form, **ω²Δt² + 2γΔt ≤ 4**

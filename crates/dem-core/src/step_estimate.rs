@@ -1,0 +1,601 @@
+//! The largest stable time step of a scene, estimated from its stiffest and most damped
+//! mode.
+//!
+//! # The estimate
+//!
+//! Linearised about its state, a scene is M ẍ = −K x − C ẋ. Its fastest mode sets the
+//! step: an explicit integrator is stable while every mode, an oscillator
+//! ẍ = −ω² x − γ ẋ, is inside the method's stability region
+//! ([`Integrator::stable_step`]: ω²Δt² + 2γΔt ≤ 4 for velocity Verlet, about
+//! ωΔt ≤ 0.31 and γΔt ≤ 0.16 for Gear). ω² of the fastest mode is bounded by the block
+//! form of Gershgorin's theorem on the mass-scaled stiffness A = M^{-1/2} K M^{-1/2}, in
+//! 3 × 3 blocks (x, y, φ) per particle: every eigenvalue lies within ‖A_ij‖₂ summed over
+//! the neighbours j of an eigenvalue of some diagonal block A_ii, so
+//!
+//! ```text
+//! ω² ≤ max over particles i of  λ_max(A_ii) + Σ_j ‖A_ij‖₂
+//! ```
+//!
+//! and γ of the most damped mode likewise, from the damping per degree of freedom. Mass
+//! scaling keeps the bound independent of the units (a rotation and a translation are
+//! compared through √(m·Θ)); the blocks keep a particle's translations and rotation
+//! together instead of adding their couplings entry by entry. What enters A_ii and the
+//! coupling blocks:
+//!
+//! * **Contacts**, anticipated rather than counted, since a pack's contacts come and go:
+//!   particle i is assumed to carry z_i = min(its edges, 6, what it may touch: the other
+//!   particles and the walls) face contacts, each as stiff as a face contact along its
+//!   longest edge with an equal particle. That contact is built (the particle and its
+//!   mirror image across that edge, overlapping by 10⁻⁴ of its diameter: a lightly loaded
+//!   contact) and its stiffness and damping are measured on the scene's own contact law by
+//!   central differences of the force and torque on i: so every law, the user's own
+//!   included, is linearised as it is, normal and tangential parts alike (an incremental
+//!   tangential spring such as eq. 9's shows up as the part of ∂F/∂v that grows with Δt,
+//!   and is counted as a stiffness). For contacts spread evenly over the directions the
+//!   particle's own stiffness in translation is z_i·tr(K_ii)/2; neighbours moving against
+//!   it double it (their coupling blocks), so A_ii gets z_i·tr(K_ii)/m_i on x and y and
+//!   2·z_i·K_ii,φφ/Θ_i on φ, and the damping z_i·tr(C_ii)/m_i and 2·z_i·C_ii,φφ/Θ_i. A
+//!   face contact along the longest edge is the stiffest a convex particle can have (a
+//!   vertex contact is softer: its contact line is short), and six equal neighbours are
+//!   the most that fit around a particle in 2-D.
+//! * **Bonds**, as they are: each bond's tangent stiffness
+//!   ([`CohesionModel::tangent_stiffness`],
+//!   axial, shear and bending terms together), scaled by 1/√(m_α m_β): its two diagonal
+//!   blocks add to the particles' A_ii, the spectral norm of its coupling block to both
+//!   particles' sums. Prescribed degrees of freedom are left out (a fixed neighbour is a
+//!   wall).
+//! * **Background plate**: its spring E_b·A against the mass ρ·t·A (and E_b·J against
+//!   ρ·t·J), ω_b² = E_b·A/m (eq. 10), on the diagonal.
+//!
+//! The step is the smallest [`Integrator::stable_step`] over the particles, each with its
+//! own (ω, γ); [`StepEstimate`] names the particle, the motion (the eigenvector of its
+//! block) and what stiffens it most. The estimate is made once (at build time, and by
+//! [`Simulation::stable_dt`](crate::Simulation::stable_dt)), not per step.
+//!
+//! # How far from the true limit
+//!
+//! Gershgorin bounds the fastest mode from above, so the estimate errs on the safe side;
+//! how far is measured by running past it (`docs/stability.md`). The brittle beam lattice
+//! of the L-shape test (1876 cells) stays stable at 1.09 times its estimate of 2.26e-6 s
+//! and blows up at 1.37 times, at the particle the estimate names. Of the seven concrete
+//! samples of Section 6.2.3 (softening interfaces), those run at 1.15–1.19 times their
+//! estimate stay stable, those at 1.22–1.44 times break interfaces of one locally
+//! unstable cell. The check at build time therefore refuses every step beyond the
+//! estimate itself: a run there may be stable, but not with a margin.
+
+use dem_cohesion::{BondKinematics, CohesionModel};
+use dem_contact::{ContactInput, ContactLaw, ContactPair};
+use dem_geom::{
+    ConvexPolygon,
+    glam::{DVec2, DVec3},
+    overlap_relative,
+};
+use dem_integrate::{Dof, Integrator};
+use rayon::prelude::*;
+
+use crate::background::BackgroundPlate;
+use crate::bodies::Bodies;
+use crate::particle::{PRESCRIBED_ROTATION, PRESCRIBED_X, PRESCRIBED_Y};
+
+/// The motion of a particle that a mode is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModeMotion {
+    /// Translation of the centre of mass.
+    Translation,
+    /// Rotation about the centre of mass.
+    Rotation,
+}
+
+/// What stiffens or damps a mode most.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModeSource {
+    /// The contacts the particle may carry.
+    Contacts,
+    /// The particle's bonds.
+    Bonds,
+    /// The background plate.
+    BackgroundPlate,
+}
+
+/// The largest stable time step of a scene and the mode that sets it (the
+/// [module docs](self) derive how it is estimated).
+///
+/// ```
+/// use dem_core::prelude::*;
+/// use dem_core::ModeMotion;
+/// let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+/// let sq = ConvexPolygon::rectangle(0.01, 0.01).unwrap();
+/// let mut builder = Simulation::builder(law)
+///     .particle(Particle::new(sq, Pose::default(), 1000.0))
+///     .integrator(VelocityVerlet)
+///     .dt(1e-6);
+/// for n in [DVec2::X, DVec2::Y, -DVec2::X, -DVec2::Y] {
+///     builder = builder.wall(Wall::half_plane(-0.0051 * n, n).unwrap());
+/// }
+/// let e = builder.build().unwrap().stable_dt();
+/// // In a box it may touch four walls: four face contacts of k = E·b² = 1e6 N/m on a
+/// // 0.1 kg square, ω² = 4·k/m per axis.
+/// assert!((e.omega - (4.0 * 1e6 / 0.1f64).sqrt()).abs() < 1e-3 * e.omega);
+/// assert_eq!(e.dt, 2.0 / e.omega); // Verlet, undamped
+/// assert_eq!(e.motion, ModeMotion::Translation);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepEstimate {
+    /// The largest stable Δt (s in SI): infinite when nothing in the scene is stiff.
+    pub dt: f64,
+    /// The integrator it is for.
+    pub integrator: &'static str,
+    /// The particle whose mode sets it.
+    pub particle: usize,
+    /// Its motion in that mode.
+    pub motion: ModeMotion,
+    /// What stiffens the mode most (or damps it most, when damping sets the step).
+    pub source: ModeSource,
+    /// The mode's angular frequency ω (1/s in SI).
+    pub omega: f64,
+    /// The mode's damping rate γ (1/s in SI).
+    pub damping_rate: f64,
+}
+
+impl std::fmt::Display for StepEstimate {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let motion = match self.motion {
+            ModeMotion::Translation => "translation",
+            ModeMotion::Rotation => "rotation",
+        };
+        let source = match self.source {
+            ModeSource::Contacts => "its contacts",
+            ModeSource::Bonds => "its bonds",
+            ModeSource::BackgroundPlate => "the background plate",
+        };
+        write!(
+            f,
+            "{:.3e} s for {}: the {motion} of particle {} (ω = {:.3e} 1/s, γ = {:.3e} 1/s), set by {source}",
+            self.dt, self.integrator, self.particle, self.omega, self.damping_rate
+        )
+    }
+}
+
+/// What the estimate reads of a scene.
+pub(crate) struct EstimateInput<'a, B: CohesionModel> {
+    pub bodies: &'a Bodies,
+    pub dofs: &'a [Dof],
+    pub bonds: (&'a [[u32; 2]], &'a [B::Bond]),
+    pub plate: Option<&'a BackgroundPlate>,
+    /// Number of walls (with the other particles, what a particle may touch).
+    pub walls: usize,
+    /// The scene's time step, at which incremental laws are linearised.
+    pub dt: f64,
+}
+
+/// One particle's share of the mass-scaled matrices, for the block Gershgorin bound:
+/// the 3 × 3 diagonal block of M^{-1/2}KM^{-1/2} over (x, y, φ) split by source, the sum
+/// of the spectral norms of its off-diagonal blocks (its bonds to other particles), and
+/// the damping rate of each degree of freedom.
+#[derive(Clone, Copy, Debug, Default)]
+struct Rows {
+    /// `[contacts, bonds, plate]`: diagonal blocks.
+    block: [Mat3; 3],
+    /// Σ ‖A_ij‖₂ over the particle's bonds.
+    radius: f64,
+    /// Damping rate bound of x, y, φ (contacts).
+    damping: [f64; 3],
+}
+
+/// A 3 × 3 matrix.
+type Mat3 = [[f64; 3]; 3];
+
+/// The diagonal matrix of `d`.
+fn diagonal(d: [f64; 3]) -> Mat3 {
+    [[d[0], 0.0, 0.0], [0.0, d[1], 0.0], [0.0, 0.0, d[2]]]
+}
+
+/// The largest eigenvalue of the symmetric `m` and its unit eigenvector (cyclic Jacobi
+/// rotations to round-off; an empty or zero matrix gives 0).
+fn largest_eigen(m: &Mat3) -> (f64, [f64; 3]) {
+    let mut a = *m;
+    let mut v = diagonal([1.0; 3]);
+    for _ in 0..32 {
+        let off = a[0][1].abs() + a[0][2].abs() + a[1][2].abs();
+        let scale = a[0][0].abs() + a[1][1].abs() + a[2][2].abs();
+        if off <= 1e-15 * scale || off == 0.0 {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            let theta = 0.5 * (a[q][q] - a[p][p]) / a[p][q];
+            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+            let (c, s) = {
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                (c, t * c)
+            };
+            // A ← JᵀAJ: the columns p and q, then the rows.
+            for row in &mut a {
+                let (akp, akq) = (row[p], row[q]);
+                row[p] = c * akp - s * akq;
+                row[q] = s * akp + c * akq;
+            }
+            let (rp, rq) = (a[p], a[q]);
+            for k in 0..3 {
+                a[p][k] = c * rp[k] - s * rq[k];
+                a[q][k] = s * rp[k] + c * rq[k];
+            }
+            for row in &mut v {
+                let (vp, vq) = (row[p], row[q]);
+                row[p] = c * vp - s * vq;
+                row[q] = s * vp + c * vq;
+            }
+        }
+    }
+    let k = (0..3)
+        .max_by(|&x, &y| a[x][x].total_cmp(&a[y][y]))
+        .unwrap_or(0);
+    (a[k][k], [v[0][k], v[1][k], v[2][k]])
+}
+
+/// ‖m‖₂, the largest singular value of `m`.
+fn spectral_norm(m: &Mat3) -> f64 {
+    let mut mtm = [[0.0; 3]; 3];
+    for (r, row) in mtm.iter_mut().enumerate() {
+        for (c, x) in row.iter_mut().enumerate() {
+            *x = (0..3).map(|k| m[k][r] * m[k][c]).sum();
+        }
+    }
+    largest_eigen(&mtm).0.max(0.0).sqrt()
+}
+
+/// vᵀ m v.
+fn quadratic(m: &Mat3, v: &[f64; 3]) -> f64 {
+    (0..3)
+        .map(|r| (0..3).map(|c| v[r] * m[r][c] * v[c]).sum::<f64>())
+        .sum()
+}
+
+/// The estimate for a scene with contact law `law`, cohesion model `cohesion` and
+/// `integrator`.
+pub(crate) fn estimate<C: ContactLaw, B: CohesionModel, I: Integrator>(
+    law: &C,
+    cohesion: &B,
+    integrator: &I,
+    input: &EstimateInput<'_, B>,
+) -> StepEstimate {
+    let b = input.bodies;
+    // What a particle may touch: the other particles and the walls.
+    let partners = (b.len() - 1).saturating_add(input.walls);
+    let mut rows: Vec<Rows> = (0..b.len())
+        .into_par_iter()
+        .map(|i| {
+            let z = b.shapes[i].vertex_count().min(6).min(partners);
+            let (k, c) = anticipated_contacts(law, b, i, z as f64, input.dt);
+            let plate = input.plate.map_or(0.0, |p| {
+                p.friction.stiffness() * b.shapes[i].area() / b.mass[i]
+            });
+            Rows {
+                block: [
+                    diagonal([k[0], k[0], k[1]]),
+                    [[0.0; 3]; 3],
+                    diagonal([plate; 3]),
+                ],
+                radius: 0.0,
+                damping: [c[0], c[0], c[1]],
+            }
+        })
+        .collect();
+    add_bonds(cohesion, input, &mut rows);
+    worst_mode(integrator, b, &rows)
+}
+
+/// The load (force x, y and torque) on particle `i` in its synthetic face contact: the
+/// particle at `q` moving with `v` (both relative to its rest pose at the origin), the
+/// mirror image fixed.
+struct Synthetic<'a, C: ContactLaw> {
+    law: &'a C,
+    local: &'a [DVec2],
+    mirror: Vec<DVec2>,
+    mirror_centre: DVec2,
+    properties: dem_contact::PairProperties,
+    pair: ContactPair,
+}
+
+impl<C: ContactLaw> Synthetic<'_, C> {
+    fn load(&self, q: DVec3, v: DVec3, dt: f64) -> DVec3 {
+        let (s, c) = q.z.sin_cos();
+        let rot = DVec2::new(c, s);
+        let mut rotated = [DVec2::ZERO; dem_geom::MAX_VERTICES];
+        for (o, p) in rotated.iter_mut().zip(self.local) {
+            *o = rot.rotate(*p);
+        }
+        let centre = q.truncate();
+        let Some(o) = overlap_relative(
+            &rotated[..self.local.len()],
+            &self.mirror,
+            self.mirror_centre - centre,
+        ) else {
+            return DVec3::ZERO;
+        };
+        let o = o.translated(centre);
+        let arm = o.contact_point - centre;
+        let point_velocity = v.truncate() + v.z * arm.perp();
+        let input = ContactInput::new(&o, -point_velocity, self.properties, dt, self.pair);
+        let mut state = C::State::default();
+        let f = self.law.force(&input, &mut state);
+        let on_j = f.normal * o.normal + f.tangential * o.tangent();
+        (-on_j).extend(-arm.perp_dot(on_j))
+    }
+}
+
+/// The mirror image of `shape` (about its centroid at the origin, unrotated) across the
+/// line of its longest edge, moved into it by `depth`: its vertices about its own centroid
+/// and that centroid.
+fn mirror_across_longest_edge(shape: &ConvexPolygon, depth: f64) -> Option<(Vec<DVec2>, DVec2)> {
+    let v = shape.vertices();
+    let n = v.len();
+    let e = (0..n).max_by(|&a, &b| {
+        let la = (v[(a + 1) % n] - v[a]).length_squared();
+        let lb = (v[(b + 1) % n] - v[b]).length_squared();
+        la.total_cmp(&lb)
+    })?;
+    let (p, q) = (v[e], v[(e + 1) % n]);
+    // Counter-clockwise polygon: the outward normal of edge p → q is its right-hand side.
+    let normal = (q - p).perp().normalize() * -1.0;
+    let reflected: Vec<DVec2> = v
+        .iter()
+        .rev()
+        .map(|&x| x - 2.0 * (x - p).dot(normal) * normal - depth * normal)
+        .collect();
+    let (mirror, centre) = ConvexPolygon::new_placed(&reflected).ok()?;
+    Some((mirror.vertices().to_vec(), centre))
+}
+
+/// The overlap depth of the synthetic contact, relative to the particle's equal-area
+/// diameter: a lightly loaded contact (laws whose stiffness grows with the load, such as
+/// friction capped by μ·f_n, are linearised at that load).
+const SYNTHETIC_DEPTH: f64 = 1e-4;
+
+/// ω² and γ rows of particle `i`'s translation and rotation from `z` anticipated face
+/// contacts.
+fn anticipated_contacts<C: ContactLaw>(
+    law: &C,
+    b: &Bodies,
+    i: usize,
+    z: f64,
+    dt: f64,
+) -> ([f64; 2], [f64; 2]) {
+    if z == 0.0 {
+        return ([0.0; 2], [0.0; 2]);
+    }
+    let shape = &b.shapes[i];
+    let d = b.diameter[i];
+    let depth = SYNTHETIC_DEPTH * d;
+    let Some((mirror, mirror_centre)) = mirror_across_longest_edge(shape, depth) else {
+        return ([0.0; 2], [0.0; 2]);
+    };
+    let me = b.properties(i);
+    let synthetic = Synthetic {
+        law,
+        local: shape.vertices(),
+        mirror,
+        mirror_centre,
+        properties: law.pair_properties(&me, Some(&me)),
+        pair: ContactPair::Particles(i as u32, i as u32),
+    };
+    let dt1 = if dt.is_finite() && dt > 0.0 { dt } else { 1e-6 };
+    let dt2 = 2.0 * dt1;
+    let r = b.radius[i].max(f64::MIN_POSITIVE);
+    // Steps: a hundredth of the overlap in position, a billionth of it per step in
+    // velocity (central differences are exact on the laws' linear branches; these steps
+    // keep the perturbed contact on the branch it starts on).
+    let dq = [1e-2 * depth, 1e-2 * depth, 1e-2 * depth / r];
+    let dv = [
+        1e-9 * depth / dt1,
+        1e-9 * depth / dt1,
+        1e-9 * depth / (dt1 * r),
+    ];
+    let mut stiffness = [0.0; 3];
+    let mut damping = [0.0; 3];
+    for a in 0..3 {
+        let e = DVec3::AXES[a];
+        let k_q = -(synthetic.load(e * dq[a], DVec3::ZERO, dt1)[a]
+            - synthetic.load(-e * dq[a], DVec3::ZERO, dt1)[a])
+            / (2.0 * dq[a]);
+        let dfdv = |dt: f64| {
+            -(synthetic.load(DVec3::ZERO, e * dv[a], dt)[a]
+                - synthetic.load(DVec3::ZERO, -e * dv[a], dt)[a])
+                / (2.0 * dv[a])
+        };
+        let (j1, j2) = (dfdv(dt1), dfdv(dt2));
+        // ∂F/∂v = C + K_inc·Δt: the part that grows with Δt is an incremental spring.
+        let k_inc = (j2 - j1) / (dt2 - dt1);
+        stiffness[a] = (k_q + k_inc).max(0.0);
+        damping[a] = (j1 - k_inc * dt1).max(0.0);
+    }
+    let (m, inertia) = (b.mass[i], b.inertia[i]);
+    (
+        [
+            z * (stiffness[0] + stiffness[1]) / m,
+            2.0 * z * stiffness[2] / inertia,
+        ],
+        [
+            z * (damping[0] + damping[1]) / m,
+            2.0 * z * damping[2] / inertia,
+        ],
+    )
+}
+
+/// Whether degree of freedom `a` (x, y, φ) of particle `i` is free.
+fn is_free(b: &Bodies, i: usize, a: usize) -> bool {
+    b.prescribed[i] & [PRESCRIBED_X, PRESCRIBED_Y, PRESCRIBED_ROTATION][a] == 0
+}
+
+/// Adds every bond's blocks: its tangent stiffness scaled by 1/√(m_α m_β), the diagonal
+/// blocks to each particle's block, the spectral norm of the coupling block to both
+/// particles' radii; prescribed degrees of freedom left out.
+fn add_bonds<B: CohesionModel>(cohesion: &B, input: &EstimateInput<'_, B>, rows: &mut [Rows]) {
+    let b = input.bodies;
+    let inertia = |i: usize, a: usize| if a < 2 { b.mass[i] } else { b.inertia[i] };
+    let (pairs, data) = input.bonds;
+    for (&[i, j], bond) in pairs.iter().zip(data) {
+        let (i, j) = (i as usize, j as usize);
+        let (di, dj) = (&input.dofs[i], &input.dofs[j]);
+        let k = BondKinematics {
+            position: [di.q.truncate(), dj.q.truncate()],
+            angle: [di.q.z, dj.q.z],
+            velocity: [di.v.truncate(), dj.v.truncate()],
+            angular_velocity: [di.v.z, dj.v.z],
+            dt: input.dt,
+        };
+        let stiffness = cohesion.tangent_stiffness(bond, &k);
+        let owner = |row: usize| if row < 3 { (i, row) } else { (j, row - 3) };
+        // The mass-scaled block (r, c) ∈ {i, j}², zero on prescribed degrees of freedom.
+        let block = |r: usize, c: usize| -> Mat3 {
+            let mut m = [[0.0; 3]; 3];
+            for (x, row) in m.iter_mut().enumerate() {
+                for (y, v) in row.iter_mut().enumerate() {
+                    let ((p, a), (q, cc)) = (owner(3 * r + x), owner(3 * c + y));
+                    if is_free(b, p, a) && is_free(b, q, cc) {
+                        *v = stiffness[3 * r + x][3 * c + y]
+                            / (inertia(p, a) * inertia(q, cc)).sqrt();
+                    }
+                }
+            }
+            m
+        };
+        let coupling = spectral_norm(&block(0, 1));
+        if !coupling.is_finite() {
+            continue;
+        }
+        for (side, p) in [(0, i), (1, j)] {
+            let own = block(side, side);
+            if own.iter().flatten().all(|x| x.is_finite()) {
+                let acc = &mut rows[p].block[1];
+                for (r, row) in acc.iter_mut().enumerate() {
+                    for (c, v) in row.iter_mut().enumerate() {
+                        *v += own[r][c];
+                    }
+                }
+                rows[p].radius += coupling;
+            }
+        }
+    }
+}
+
+/// The smallest stable step over every particle, with the mode it belongs to.
+fn worst_mode<I: Integrator>(integrator: &I, b: &Bodies, rows: &[Rows]) -> StepEstimate {
+    // Candidates: (ω, γ, particle, its mode's direction). By the block Gershgorin theorem
+    // no eigenvalue of M^{-1/2}KM^{-1/2} exceeds λ_max(A_ii) + Σ_j ‖A_ij‖₂ for some i.
+    // Only candidates not dominated in both ω and γ can set the step (the stable step
+    // falls with each), so the integrator is asked about the Pareto front alone.
+    let mut candidates: Vec<(f64, f64, usize, [f64; 3])> = Vec::new();
+    for (i, r) in rows.iter().enumerate() {
+        let free: Vec<usize> = (0..3).filter(|&a| is_free(b, i, a)).collect();
+        if free.is_empty() {
+            continue;
+        }
+        let mut total = [[0.0; 3]; 3];
+        for part in &r.block {
+            for (x, row) in total.iter_mut().enumerate() {
+                for (y, v) in row.iter_mut().enumerate() {
+                    if free.contains(&x) && free.contains(&y) {
+                        *v += part[x][y];
+                    }
+                }
+            }
+        }
+        let (lambda, direction) = largest_eigen(&total);
+        let w2 = lambda.max(0.0) + r.radius;
+        let g = free.iter().map(|&a| r.damping[a]).fold(0.0, f64::max);
+        if w2.is_finite() && g.is_finite() && (w2 > 0.0 || g > 0.0) {
+            candidates.push((w2.sqrt(), g, i, direction));
+        }
+    }
+    candidates.sort_by(|a, b| b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1)));
+    let mut best = StepEstimate {
+        dt: f64::INFINITY,
+        integrator: integrator.name(),
+        particle: 0,
+        motion: ModeMotion::Translation,
+        source: ModeSource::Contacts,
+        omega: 0.0,
+        damping_rate: 0.0,
+    };
+    let mut most_damped = f64::NEG_INFINITY;
+    for &(omega, gamma, i, v) in &candidates {
+        if gamma <= most_damped {
+            continue; // dominated: a faster mode with at least this damping came first
+        }
+        most_damped = gamma;
+        let dt = integrator.stable_step(omega, gamma);
+        if dt < best.dt {
+            let r = &rows[i];
+            // The source: the largest share of ω² along the mode's direction (the bonds
+            // with their couplings), or the contacts' damping when damping sets the step.
+            let shares = [
+                quadratic(&r.block[0], &v),
+                quadratic(&r.block[1], &v) + r.radius,
+                quadratic(&r.block[2], &v),
+            ];
+            let source = if gamma * dt > (omega * dt) * (omega * dt) {
+                ModeSource::Contacts
+            } else {
+                match (0..3).max_by(|&x, &y| shares[x].total_cmp(&shares[y])) {
+                    Some(1) => ModeSource::Bonds,
+                    Some(2) => ModeSource::BackgroundPlate,
+                    _ => ModeSource::Contacts,
+                }
+            };
+            best = StepEstimate {
+                dt,
+                particle: i,
+                motion: if v[2].abs() > v[0].abs().max(v[1].abs()) {
+                    ModeMotion::Rotation
+                } else {
+                    ModeMotion::Translation
+                },
+                source,
+                omega,
+                damping_rate: gamma,
+                ..best
+            };
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn largest_eigenpair_of_a_rotated_diagonal_matrix() {
+        // R·diag(1, 5, 2)·Rᵀ for a rotation R about the axis (1, 1, 1).
+        let (c, s) = (0.3f64.cos(), 0.3f64.sin());
+        let k = 1.0 / 3.0f64.sqrt();
+        let u = [k, k, k];
+        let r: Mat3 = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let cross = [[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]];
+                (if i == j { c } else { 0.0 }) + s * cross[i][j] + (1.0 - c) * u[i] * u[j]
+            })
+        });
+        let d = [1.0, 5.0, 2.0];
+        let m: Mat3 = std::array::from_fn(|i| {
+            std::array::from_fn(|j| (0..3).map(|k| r[i][k] * d[k] * r[j][k]).sum())
+        });
+        let (lambda, v) = largest_eigen(&m);
+        assert!((lambda - 5.0).abs() < 1e-13, "{lambda}");
+        // The eigenvector is R's second column, up to sign.
+        let dot: f64 = (0..3).map(|i| v[i] * r[i][1]).sum();
+        assert!((dot.abs() - 1.0).abs() < 1e-12, "{dot}");
+        assert_eq!(largest_eigen(&[[0.0; 3]; 3]).0, 0.0);
+    }
+
+    #[test]
+    fn spectral_norm_is_the_largest_singular_value() {
+        // The shear [[1, 3], [0, 1]] beside 2: its largest singular value is (3 + √13)/2.
+        let m = [[1.0, 3.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 2.0]];
+        let expected = (3.0 + 13f64.sqrt()) / 2.0;
+        assert!((spectral_norm(&m) - expected).abs() < 1e-12);
+    }
+}
