@@ -54,6 +54,10 @@
 //! the same scene gives the same bits on any number of threads. `docs/architecture.md` in
 //! the repository draws the crates, the parts of a step and where a user plugs in.
 //!
+//! The time step is checked when the simulation is built: beyond the scene's largest
+//! stable step ([`Simulation::stable_dt`], estimated from its stiffest mode; see
+//! [`step_estimate`]) the build fails with [`DemError::TimeStepTooLarge`], naming the mode.
+//!
 //! Errors of every layer convert into [`DemError`] with `?`; a number out of its range is
 //! always an [`InvalidValue`](geom::InvalidValue) that names its owner, its name and its
 //! value.

@@ -17,9 +17,8 @@ use crate::contacts::ContactSet;
 use crate::energy::{EnergyBook, LedgerInput};
 use crate::observer::due;
 use crate::particle::{PRESCRIBED_ALL, free_part};
-use crate::step_estimate::{EstimateInput, estimate};
 use crate::walls::Walls;
-use crate::{DemError, Flow, Observer, StepEstimate};
+use crate::{DemError, Flow, Observer};
 
 /// A two-dimensional discrete element simulation of convex polygons.
 ///
@@ -163,53 +162,6 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         } else {
             usize::MAX
         }
-    }
-
-    /// The largest stable time step of the scene as it is now, with the mode that sets it:
-    /// the estimate the builder and [`set_dt`](Self::set_dt) check Δt against (see
-    /// [`StepEstimate`] and the [`step_estimate`](crate::step_estimate) module for how it
-    /// is made). It anticipates the contacts a pack may form, counts the bonds as they are,
-    /// and costs a few contact-law evaluations per particle: call it when the scene
-    /// changes, not every step.
-    ///
-    /// ```
-    /// # use dem_core::prelude::*;
-    /// // The paper's eq. 5 with its damping, hexagons of 1 cm in a box.
-    /// let law = Composite::new(TillemansHerrmann::new(1e9, 1e5).unwrap(), Frictionless);
-    /// let hex = ConvexPolygon::regular(6, 0.005).unwrap();
-    /// let mut builder = Simulation::builder(law)
-    ///     .particles((0..10).map(|k| Particle::new(hex.clone(),
-    ///         Pose::from_position(DVec2::new(0.011 * k as f64, 0.0)), 2500.0)))
-    ///     .wall(Wall::half_plane(DVec2::new(0.0, -0.005), DVec2::Y).unwrap())
-    ///     .dt(1e-7);
-    /// let verlet = builder.clone().integrator(VelocityVerlet).build().unwrap().stable_dt();
-    /// let gear = builder.build().unwrap().stable_dt();
-    /// assert!(verlet.damping_rate > 0.0); // the dashpots of eq. 5
-    /// // Damping, not stiffness, limits Gear: its step is several times Verlet's smaller.
-    /// assert!(gear.dt < 0.3 * verlet.dt);
-    /// ```
-    pub fn stable_dt(&self) -> StepEstimate {
-        let input = EstimateInput {
-            bodies: &self.bodies,
-            dofs: &self.dofs,
-            bonds: (self.bonds.pairs(), self.bonds.data()),
-            plate: self.plate.plate.as_ref(),
-            walls: self.walls.len(),
-            dt: self.clock.dt,
-        };
-        estimate(&self.law, &self.cohesion, &self.integrator, &input)
-    }
-
-    /// An error when `dt` is beyond the stable step and the check is on.
-    pub(crate) fn check_dt(&self, dt: f64) -> Result<(), DemError> {
-        if !self.check_dt {
-            return Ok(());
-        }
-        let estimate = self.stable_dt();
-        if dt > estimate.dt {
-            return Err(DemError::TimeStepTooLarge { dt, estimate });
-        }
-        Ok(())
     }
 
     /// Forces, integrator state and ledger at t = 0, once the simulation is assembled.
