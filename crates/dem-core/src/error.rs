@@ -56,6 +56,15 @@ pub enum DemError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// A wall of the scene is unusable (built field by field with a normal that is not a
+    /// unit vector, say).
+    #[error("wall {index}: {source}")]
+    InvalidWall {
+        /// The wall's index, in the order the walls were added.
+        index: usize,
+        /// What is wrong with it.
+        source: WallError,
+    },
     /// Something the scene needs was not given.
     #[error("the scene has no {what}: {hint}")]
     Missing {

@@ -66,6 +66,10 @@ impl Scene {
         })?;
         InvalidValue::positive(OWNER, "dt", dt)?;
         InvalidValue::finite_vector(OWNER, "gravity", self.gravity)?;
+        for (index, wall) in self.walls.iter().enumerate() {
+            wall.validate()
+                .map_err(|source| DemError::InvalidWall { index, source })?;
+        }
         for (w, m) in self.wall_motion.iter().enumerate() {
             m.validate(w, self.walls.len())?;
         }

@@ -31,6 +31,55 @@ pub enum WallError {
         /// y coordinate of the coinciding ends.
         y: f64,
     },
+    /// The ends of a segment wall are so far apart that its length is not a finite
+    /// number (its direction could not be formed).
+    #[error("the segment wall from ({x0}, {y0}) to ({x1}, {y1}) is too long to represent")]
+    TooLong {
+        /// x coordinate of the start.
+        x0: f64,
+        /// y coordinate of the start.
+        y0: f64,
+        /// x coordinate of the end.
+        x1: f64,
+        /// y coordinate of the end.
+        y1: f64,
+    },
+    /// The normal of a half-plane built field by field is not of unit length (the
+    /// constructors and deserialization normalise it).
+    #[error("the wall normal has length {length}, not 1")]
+    NotUnitNormal {
+        /// Its length.
+        length: f64,
+    },
+}
+
+/// Relative tolerance on |normal| − 1 for a half-plane built field by field.
+const UNIT_TOL: f64 = 1e-12;
+
+/// The serialised form of a [`Wall`]: the same fields, checked on the way in.
+#[derive(Serialize, Deserialize)]
+enum WallData {
+    HalfPlane { point: DVec2, normal: DVec2 },
+    Segment { start: DVec2, end: DVec2 },
+}
+
+impl TryFrom<WallData> for Wall {
+    type Error = WallError;
+    fn try_from(d: WallData) -> Result<Self, WallError> {
+        match d {
+            WallData::HalfPlane { point, normal } => Wall::half_plane(point, normal),
+            WallData::Segment { start, end } => Wall::segment(start, end),
+        }
+    }
+}
+
+impl From<Wall> for WallData {
+    fn from(w: Wall) -> Self {
+        match w {
+            Wall::HalfPlane { point, normal } => WallData::HalfPlane { point, normal },
+            Wall::Segment { start, end } => WallData::Segment { start, end },
+        }
+    }
 }
 
 /// A rigid wall. The solid side is where particles overlap it; its outward normal points
@@ -43,6 +92,11 @@ pub enum WallError {
 ///   end as a corner.
 ///
 /// Construct with [`Wall::half_plane`] or [`Wall::segment`], which validate and normalise.
+/// A wall read through serde goes through the same constructors: a half-plane's normal is
+/// **normalised** (a normal of length 3 reads as its unit vector), a zero or non-finite
+/// normal, non-finite points and a segment of zero or unrepresentable length are
+/// **refused**. A wall built field by field is checked by [`validate`](Wall::validate),
+/// which the simulation builder calls for every wall.
 ///
 /// ```
 /// use dem_geom::{Wall, glam::DVec2};
@@ -52,6 +106,7 @@ pub enum WallError {
 /// assert_eq!(face.normal(), DVec2::Y);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "WallData", into = "WallData")]
 pub enum Wall {
     /// An infinite straight wall.
     HalfPlane {
@@ -111,7 +166,40 @@ impl Wall {
                 y: start.y,
             });
         }
+        if !(end - start).length().is_finite() {
+            return Err(WallError::TooLong {
+                x0: start.x,
+                y0: start.y,
+                x1: end.x,
+                y1: end.y,
+            });
+        }
         Ok(Self::Segment { start, end })
+    }
+
+    /// Checks a wall however it was made (the constructors' rules, and a half-plane's
+    /// normal of unit length to 10⁻¹²): what the simulation builder runs on every wall.
+    ///
+    /// ```
+    /// # use dem_geom::{Wall, WallError, glam::DVec2};
+    /// assert!(Wall::half_plane(DVec2::ZERO, DVec2::Y).unwrap().validate().is_ok());
+    /// let long = Wall::HalfPlane { point: DVec2::ZERO, normal: DVec2::new(0.0, 3.0) };
+    /// assert_eq!(long.validate(), Err(WallError::NotUnitNormal { length: 3.0 }));
+    /// let far = Wall::Segment { start: DVec2::splat(-1e308), end: DVec2::splat(1e308) };
+    /// assert!(matches!(far.validate(), Err(WallError::TooLong { .. })));
+    /// ```
+    pub fn validate(&self) -> Result<(), WallError> {
+        match *self {
+            Self::HalfPlane { point, normal } => {
+                Self::half_plane(point, normal)?;
+                let length = normal.length();
+                if (length - 1.0).abs() > UNIT_TOL {
+                    return Err(WallError::NotUnitNormal { length });
+                }
+                Ok(())
+            }
+            Self::Segment { start, end } => Self::segment(start, end).map(|_| ()),
+        }
     }
 
     /// The unit outward normal of the face.
