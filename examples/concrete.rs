@@ -264,13 +264,14 @@ fn sample(o: &Options, k: u64, started: Instant) -> Result<Vec<(f64, f64)>, DemE
         .dt(DT)
         .build()?;
     println!(
-        "sample {}: {} particles ({} aggregate), {} interfaces ({} bond phase), aggregates {:.1} % of the area",
+        "sample {}: {} particles ({} aggregate), {} interfaces ({} bond phase), aggregates {:.1} % of the area; stable step {:.3e} s",
         k + 1,
         sim.particle_count(),
         map.particle_count(Phase::Aggregate),
         sim.bond_count(),
         map.edge_count(Phase::Bond),
-        100.0 * map.aggregate_area_fraction(&specimen)
+        100.0 * map.aggregate_area_fraction(&specimen),
+        sim.stable_dt().dt
     );
     let drawing = (k == 0).then(|| Drawing {
         edges: specimen.adjacency(),

@@ -3,7 +3,6 @@
 use dem_cohesion::{BondKinematics, BondResponse, BondStatus, CohesionModel};
 use rayon::prelude::*;
 
-use crate::bodies::Placement;
 use crate::view::BondEvent;
 use dem_integrate::Dof;
 
@@ -88,30 +87,14 @@ impl<B: CohesionModel> BondSet<B> {
 
     /// Every bond's response for the step, in parallel in chunks of at least `min_len`
     /// bonds, one response per bond.
-    pub fn compute(
-        &mut self,
-        model: &B,
-        placement: &Placement,
-        dofs: &[Dof],
-        dt: f64,
-        min_len: usize,
-    ) {
-        let centres = &placement.centres;
+    pub fn compute(&mut self, model: &B, dofs: &[Dof], dt: f64, min_len: usize) {
         self.responses
             .par_iter_mut()
             .zip(self.data.par_iter_mut())
             .zip(self.pairs.par_iter())
             .with_min_len(min_len)
-            .for_each(|((res, bond), &[i, j])| {
-                let (i, j) = (i as usize, j as usize);
-                let k = BondKinematics {
-                    position: [centres[i], centres[j]],
-                    angle: [dofs[i].q.z, dofs[j].q.z],
-                    velocity: [dofs[i].v.truncate(), dofs[j].v.truncate()],
-                    angular_velocity: [dofs[i].v.z, dofs[j].v.z],
-                    dt,
-                };
-                *res = model.bond_force(bond, &k);
+            .for_each(|((res, bond), &pair)| {
+                *res = model.bond_force(bond, &kinematics(pair, dofs, dt));
             });
     }
 
@@ -156,6 +139,19 @@ impl<B: CohesionModel> BondSet<B> {
         retain_flagged(&mut self.status, &keep);
         self.broken += (before - self.pairs.len()) as u64;
         Some(released)
+    }
+}
+
+/// The kinematics of the bonded pair `[i, j]` in the state `dofs`, with step `dt`.
+#[inline]
+pub(crate) fn kinematics([i, j]: [u32; 2], dofs: &[Dof], dt: f64) -> BondKinematics {
+    let (i, j) = (i as usize, j as usize);
+    BondKinematics {
+        position: [dofs[i].q.truncate(), dofs[j].q.truncate()],
+        angle: [dofs[i].q.z, dofs[j].q.z],
+        velocity: [dofs[i].v.truncate(), dofs[j].v.truncate()],
+        angular_velocity: [dofs[i].v.z, dofs[j].v.z],
+        dt,
     }
 }
 

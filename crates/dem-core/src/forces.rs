@@ -139,13 +139,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             .compute(min_len, |pair, st| frame.particle_contact(law, pair, st));
         self.wall_contacts
             .compute(min_len, |pair, st| frame.wall_contact(law, walls, pair, st));
-        self.bonds.compute(
-            &self.cohesion,
-            &self.placement,
-            &self.dofs,
-            self.clock.dt,
-            min_len,
-        );
+        self.bonds
+            .compute(&self.cohesion, &self.dofs, self.clock.dt, min_len);
         self.plate.update(&self.dofs, self.clock.dt, min_len);
         self.sum_forces();
     }

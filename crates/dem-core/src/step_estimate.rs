@@ -55,15 +55,13 @@
 //! # How far from the true limit
 //!
 //! Gershgorin bounds the fastest mode from above, so the estimate errs on the safe side;
-//! how far is measured by running past it (`docs/stability.md`). The brittle beam lattice
-//! of the L-shape test (1876 cells) stays stable at 1.09 times its estimate of 2.26e-6 s
-//! and blows up at 1.37 times, at the particle the estimate names. Of the seven concrete
-//! samples of Section 6.2.3 (softening interfaces), those run at 1.15–1.19 times their
-//! estimate stay stable, those at 1.22–1.44 times break interfaces of one locally
-//! unstable cell. The check at build time therefore refuses every step beyond the
-//! estimate itself: a run there may be stable, but not with a margin.
+//! how far is measured by running past it (`examples/step_estimate.rs`, table in
+//! `docs/stability.md`). The brittle beam lattice of the L-shape test (1876 cells) is
+//! stable at its estimate of 2.26e-6 s and runs away at 1.1 times it. The check at build
+//! time therefore refuses every step beyond the estimate itself: a run there may be
+//! stable, but not with a margin.
 
-use dem_cohesion::{BondKinematics, CohesionModel};
+use dem_cohesion::CohesionModel;
 use dem_contact::{ContactInput, ContactLaw, ContactPair};
 use dem_geom::{
     ConvexPolygon,
@@ -75,6 +73,7 @@ use rayon::prelude::*;
 
 use crate::background::BackgroundPlate;
 use crate::bodies::Bodies;
+use crate::bonds::kinematics;
 use crate::particle::{PRESCRIBED_ROTATION, PRESCRIBED_X, PRESCRIBED_Y};
 use crate::{DemError, Simulation};
 
@@ -437,16 +436,9 @@ fn add_bonds<B: CohesionModel>(cohesion: &B, input: &EstimateInput<'_, B>, rows:
     let b = input.bodies;
     let inertia = |i: usize, a: usize| if a < 2 { b.mass[i] } else { b.inertia[i] };
     let (pairs, data) = input.bonds;
-    for (&[i, j], bond) in pairs.iter().zip(data) {
-        let (i, j) = (i as usize, j as usize);
-        let (di, dj) = (&input.dofs[i], &input.dofs[j]);
-        let k = BondKinematics {
-            position: [di.q.truncate(), dj.q.truncate()],
-            angle: [di.q.z, dj.q.z],
-            velocity: [di.v.truncate(), dj.v.truncate()],
-            angular_velocity: [di.v.z, dj.v.z],
-            dt: input.dt,
-        };
+    for (&pair, bond) in pairs.iter().zip(data) {
+        let k = kinematics(pair, input.dofs, input.dt);
+        let (i, j) = (pair[0] as usize, pair[1] as usize);
         let stiffness = cohesion.tangent_stiffness(bond, &k);
         let owner = |row: usize| if row < 3 { (i, row) } else { (j, row - 3) };
         // The mass-scaled block (r, c) ∈ {i, j}², zero on prescribed degrees of freedom.
@@ -490,15 +482,15 @@ fn worst_mode<I: Integrator>(integrator: &I, b: &Bodies, rows: &[Rows]) -> StepE
     // falls with each), so the integrator is asked about the Pareto front alone.
     let mut candidates: Vec<(f64, f64, usize, [f64; 3])> = Vec::new();
     for (i, r) in rows.iter().enumerate() {
-        let free: Vec<usize> = (0..3).filter(|&a| is_free(b, i, a)).collect();
-        if free.is_empty() {
+        let free = [0, 1, 2].map(|a| is_free(b, i, a));
+        if !free.contains(&true) {
             continue;
         }
         let mut total = [[0.0; 3]; 3];
         for part in &r.block {
             for (x, row) in total.iter_mut().enumerate() {
                 for (y, v) in row.iter_mut().enumerate() {
-                    if free.contains(&x) && free.contains(&y) {
+                    if free[x] && free[y] {
                         *v += part[x][y];
                     }
                 }
@@ -506,7 +498,10 @@ fn worst_mode<I: Integrator>(integrator: &I, b: &Bodies, rows: &[Rows]) -> StepE
         }
         let (lambda, direction) = largest_eigen(&total);
         let w2 = lambda.max(0.0) + r.radius;
-        let g = free.iter().map(|&a| r.damping[a]).fold(0.0, f64::max);
+        let g = (0..3)
+            .filter(|&a| free[a])
+            .map(|a| r.damping[a])
+            .fold(0.0, f64::max);
         if w2.is_finite() && g.is_finite() && (w2 > 0.0 || g > 0.0) {
             candidates.push((w2.sqrt(), g, i, direction));
         }
