@@ -5,8 +5,9 @@
 //! ```
 //!
 //! For three scenes it prints the estimate (`SimulationBuilder::stable_dt`, with the mode
-//! that sets it), then runs the scene at multiples of it, built with `unchecked_dt`, every
-//! particle kicked with a random velocity of 1 mm/s, and reports the largest kinetic energy
+//! that sets it), then runs the scene at multiples of it, built with `unchecked_dt` and
+//! `unguarded` (the run guard would stop the runs it measures), every particle kicked
+//! with a random velocity of 1 mm/s, and reports the largest kinetic energy
 //! over the run relative to the energy it starts with (the kick's and the elastic energy
 //! of the contacts it is pressed into), and the bonds broken: a stable run keeps the ratio
 //! at or below 1 and breaks nothing; an unstable one grows by orders of magnitude, or
@@ -84,7 +85,7 @@ where
     );
     for factor in FACTORS {
         let dt = factor * estimate.dt;
-        let mut sim = builder.clone().dt(dt).unchecked_dt().build()?;
+        let mut sim = builder.clone().dt(dt).unchecked_dt().unguarded().build()?;
         let e0 = sim.energy().kinetic + sim.energy().elastic;
         let mut worst = 0.0f64;
         let run = sim.run(steps, &mut |s: &Simulation<C, B, I>| {

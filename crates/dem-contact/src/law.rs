@@ -313,6 +313,20 @@ pub trait NormalLaw: Send + Sync {
     fn validate(&self) -> Result<(), InvalidValue> {
         Ok(())
     }
+    /// Whether the law derives from a potential and reports the elastic energy it stores
+    /// in [`NormalForce::energy`] (default `true`). A law without one (eq. 5,
+    /// [`TillemansHerrmann`](crate::TillemansHerrmann)) returns `false`: the energy
+    /// balance of a scene cannot then tell energy created by an instability from energy
+    /// its contacts stored unreported, and checks built on it are skipped.
+    ///
+    /// ```
+    /// use dem_contact::{FengOwen, NormalLaw, TillemansHerrmann};
+    /// assert!(FengOwen::new(1e10, 0.0).unwrap().has_potential());
+    /// assert!(!TillemansHerrmann::new(1e9, 0.0).unwrap().has_potential());
+    /// ```
+    fn has_potential(&self) -> bool {
+        true
+    }
 }
 
 /// A law for the tangential direction (Section 3.2), given the normal force.
@@ -364,6 +378,17 @@ pub trait ContactLaw: Send + Sync {
     /// Checks the parameters (called when a simulation is built).
     fn validate(&self) -> Result<(), InvalidValue> {
         Ok(())
+    }
+    /// Whether the law reports all the elastic energy it stores (see
+    /// [`NormalLaw::has_potential`]; default `true`).
+    ///
+    /// ```
+    /// use dem_contact::{Composite, ContactLaw, Frictionless, TillemansHerrmann};
+    /// let law = Composite::new(TillemansHerrmann::new(1e9, 0.0).unwrap(), Frictionless);
+    /// assert!(!law.has_potential());
+    /// ```
+    fn has_potential(&self) -> bool {
+        true
     }
     /// The properties of a pair from its bodies' (`j` is `None` for a wall): by default
     /// eq. 6, [`PairProperties::between`] and [`PairProperties::against_wall`]. Override it
@@ -434,5 +459,9 @@ impl<N: NormalLaw, T: TangentialLaw> ContactLaw for Composite<N, T> {
     fn validate(&self) -> Result<(), InvalidValue> {
         self.normal.validate()?;
         self.tangential.validate()
+    }
+
+    fn has_potential(&self) -> bool {
+        self.normal.has_potential()
     }
 }

@@ -102,6 +102,12 @@ impl NormalLaw for TillemansHerrmann {
     fn validate(&self) -> Result<(), InvalidValue> {
         Self::new(self.stiffness, self.damping).map(|_| ())
     }
+
+    /// Eq. 5 is no gradient of a potential (its force is not the derivative of an energy
+    /// of the overlap): no energy is reported.
+    fn has_potential(&self) -> bool {
+        false
+    }
 }
 
 /// Feng–Owen type normal law (eq. 7): `f_n = t·E_n·A₀·b₀ − M_eff·γ_n·v_n`, clamped at zero.

@@ -17,7 +17,9 @@ use crate::energy::{EnergyBook, gravity_potential};
 use crate::particle::free_part;
 use crate::scene::{Scene, Settled};
 use crate::walls::Walls;
-use crate::{BackgroundPlate, DemError, Motion, Particle, Simulation, StepEstimate, WallMotion};
+use crate::{
+    BackgroundPlate, DemError, Motion, Particle, RunGuard, Simulation, StepEstimate, WallMotion,
+};
 
 impl<C: ContactLaw> Simulation<C> {
     /// Starts building a simulation with contact law `law`, no cohesion and the Gear
@@ -318,6 +320,37 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationBuilder<C, B, I> 
         self
     }
 
+    /// Sets the limits of the [run guard](crate::guard), which is on by default with
+    /// [`RunGuard::default`]. Its overlap check also runs at build: a scene that starts
+    /// with deeper overlaps than the limit is refused, unless the limit allows them.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1000.0);
+    /// let guard = RunGuard::default().with_domain(Domain::Unbounded).unwrap();
+    /// let sim = Simulation::builder(law).particle(p).guard(guard).dt(1e-6).build().unwrap();
+    /// assert_eq!(sim.guard(), Some(guard));
+    /// ```
+    pub fn guard(mut self, guard: RunGuard) -> Self {
+        self.scene.guard = Some(guard);
+        self
+    }
+
+    /// Turns the [run guard](crate::guard) off: only non-finite states stop a run.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1000.0);
+    /// let sim = Simulation::builder(law).particle(p).unguarded().dt(1e-6).build().unwrap();
+    /// assert_eq!(sim.guard(), None);
+    /// ```
+    pub fn unguarded(mut self) -> Self {
+        self.scene.guard = None;
+        self
+    }
+
     /// The largest stable time step of the scene as built so far, before it is built (see
     /// [`Simulation::stable_dt`]); the time step need not be set yet.
     ///
@@ -341,7 +374,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationBuilder<C, B, I> 
         B: Clone,
         I: Clone,
     {
-        let mut probe = self.clone().unchecked_dt();
+        let mut probe = self.clone().unchecked_dt().unguarded();
         if probe.scene.dt.is_none() {
             probe.scene.dt = Some(1e-6);
         }
@@ -454,8 +487,11 @@ fn assemble<C: ContactLaw, B: CohesionModel, I: Integrator>(
         energy,
         parallel: scene.parallel,
         check_dt: scene.check_dt,
+        guard: None,
     };
     sim.check_dt(settled.dt)?;
     sim.start()?;
+    sim.set_guard(scene.guard);
+    sim.check_initial_overlaps()?;
     Ok(sim)
 }

@@ -6,7 +6,7 @@ use dem_geom::{InvalidValue, PolygonError, WallError};
 use dem_homog::HomogError;
 use dem_mesh::MeshError;
 
-use crate::StepEstimate;
+use crate::{GuardTrip, StepEstimate};
 
 /// Everything that can go wrong when a scene is made, built, stepped or observed. Each
 /// variant names the offending parameter, particle or bond and its value.
@@ -122,6 +122,11 @@ pub enum DemError {
         /// Which value.
         quantity: &'static str,
     },
+    /// The [run guard](crate::guard) found the state non-physical: energy without a
+    /// source, a deep overlap, a step too long for a particle's size, a particle outside
+    /// the domain.
+    #[error(transparent)]
+    Guard(Box<GuardTrip>),
     /// Reading or writing a file failed (an observer writing output, an example's
     /// pictures).
     #[error(transparent)]

@@ -93,6 +93,7 @@ mod deposition;
 mod energy;
 mod error;
 mod forces;
+pub mod guard;
 mod homogenize;
 mod loading;
 mod observer;
@@ -116,6 +117,7 @@ pub use cohesive::{Bonds, bonds_from_adjacency, bonds_from_adjacency_with};
 pub use deposition::{Deposited, Deposition};
 pub use energy::EnergyLedger;
 pub use error::DemError;
+pub use guard::{Domain, GuardTrip, RunGuard, TripReason};
 pub use homogenize::snapshot;
 pub use observer::{Every, Flow, Observer, Outcome};
 pub use particle::{Motion, Particle};
@@ -140,7 +142,8 @@ pub mod prelude {
     pub use crate::geom::{ConvexPolygon, Pose, Wall};
     pub use crate::integrate::{GearPc5, Integrator, VelocityVerlet};
     pub use crate::{
-        BackgroundPlate, DemError, EnergyLedger, Every, Flow, Motion, Observer, Particle,
-        PlatePressure, Servo, ServoTarget, Simulation, SimulationView, StepEstimate, WallMotion,
+        BackgroundPlate, DemError, Domain, EnergyLedger, Every, Flow, Motion, Observer, Particle,
+        PlatePressure, RunGuard, Servo, ServoTarget, Simulation, SimulationView, StepEstimate,
+        WallMotion,
     };
 }

@@ -7,8 +7,9 @@ use dem_geom::InvalidValue;
 use dem_integrate::Integrator;
 
 use crate::energy::gravity_potential;
+use crate::guard::{Guard, energy_floor, scene_bounds};
 use crate::particle::{PRESCRIBED_ALL, free_part};
-use crate::{DemError, Motion, Simulation, WallMotion};
+use crate::{DemError, Motion, RunGuard, Simulation, WallMotion};
 
 /// The owner named in the [`InvalidValue`]s of these calls.
 const OWNER: &str = "Simulation";
@@ -126,5 +127,46 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         self.energy
             .constraints_changed(kinetic_before, gravity_before, gravity_after);
         Ok(())
+    }
+
+    /// Replaces the [run guard](crate::guard) (`None` turns it off). The new guard starts
+    /// from the state now: the energy balance is measured from here, and a
+    /// [`Domain::Around`](crate::Domain::Around) is the box around the particles and walls
+    /// as they are now.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1000.0);
+    /// let mut sim = Simulation::builder(law).particle(p).dt(1e-6).build().unwrap();
+    /// assert_eq!(sim.guard(), Some(RunGuard::default()));
+    /// sim.set_guard(None);
+    /// assert_eq!(sim.guard(), None);
+    /// ```
+    pub fn set_guard(&mut self, guard: Option<RunGuard>) {
+        self.guard = guard.map(|limits| {
+            let areas = self.bodies.shapes.iter().map(|s| s.area()).collect();
+            let bounds = scene_bounds(
+                &self.placement.centres,
+                &self.bodies.radius,
+                &self.walls.current,
+            );
+            let floor = energy_floor(&self.bodies.mass, &self.bodies.radius);
+            let balances = self.law.has_potential();
+            Guard::new(limits, areas, bounds, &self.energy.ledger, floor, balances)
+        });
+    }
+
+    /// The limits of the [run guard](crate::guard), `None` when it is off.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1000.0);
+    /// let sim = Simulation::builder(law).particle(p).dt(1e-6).build().unwrap();
+    /// assert_eq!(sim.guard().unwrap().overlap_limit(), 0.2);
+    /// ```
+    pub fn guard(&self) -> Option<RunGuard> {
+        self.guard.as_ref().map(|g| g.limits)
     }
 }

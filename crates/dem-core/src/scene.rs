@@ -3,7 +3,7 @@
 use dem_contact::Levels;
 use dem_geom::{InvalidValue, Wall, glam::DVec2};
 
-use crate::{BackgroundPlate, DemError, Motion, Particle, WallMotion};
+use crate::{BackgroundPlate, DemError, Motion, Particle, RunGuard, WallMotion};
 
 /// Everything a scene holds besides its laws: particles, walls and their motion, the
 /// background plate, gravity, the time step and the neighbour search.
@@ -25,6 +25,8 @@ pub(crate) struct Scene {
     pub parallel: bool,
     /// Whether Δt is checked against the stable step.
     pub check_dt: bool,
+    /// The run guard's limits (`None`: off).
+    pub guard: Option<RunGuard>,
 }
 
 impl Default for Scene {
@@ -41,6 +43,7 @@ impl Default for Scene {
             levels: Levels::Single,
             parallel: true,
             check_dt: true,
+            guard: Some(RunGuard::default()),
         }
     }
 }

@@ -15,6 +15,7 @@ use crate::bonds::BondSet;
 use crate::clock::Clock;
 use crate::contacts::ContactSet;
 use crate::energy::{EnergyBook, LedgerInput};
+use crate::guard::{Guard, GuardInput, GuardTrip};
 use crate::observer::due;
 use crate::particle::{PRESCRIBED_ALL, free_part};
 use crate::walls::Walls;
@@ -84,6 +85,8 @@ where
     pub(crate) parallel: bool,
     /// Whether Δt is checked against the stable step (off with `unchecked_dt`).
     pub(crate) check_dt: bool,
+    /// The run guard (off with `unguarded`).
+    pub(crate) guard: Option<Guard>,
 }
 
 /// Smallest number of items a rayon task handles (below it, splitting costs more).
@@ -92,7 +95,8 @@ const PAR_MIN_LEN: usize = 128;
 impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     /// Advances by one time step.
     ///
-    /// Errors with [`DemError::Unstable`] when the state becomes non-finite.
+    /// Errors with [`DemError::Unstable`] when the state becomes non-finite, and with
+    /// [`DemError::Guard`] when the [run guard](crate::guard) finds it non-physical.
     ///
     /// ```
     /// # use dem_core::prelude::*;
@@ -119,7 +123,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             self.suppress_bonded_contacts();
         }
         self.book_energy(Some(dt));
-        self.check_finite()
+        self.check_finite()?;
+        self.check_guard()
     }
 
     /// Runs `steps` steps, calling `observer` every `observer.interval()` steps, and
@@ -288,6 +293,54 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             wall_velocities: &self.walls.velocity,
         };
         self.energy.book(&input, dt);
+    }
+
+    /// What the run guard reads after a step.
+    fn guard_input(&self) -> GuardInput<'_> {
+        GuardInput {
+            dt: self.clock.dt,
+            ledger: &self.energy.ledger,
+            dofs: &self.dofs,
+            radius: &self.bodies.radius,
+            mass: &self.bodies.mass,
+            inertia: &self.bodies.inertia,
+            prescribed: &self.bodies.prescribed,
+            particle_contacts: (
+                self.particle_contacts.pairs(),
+                self.particle_contacts.results(),
+            ),
+            wall_contacts: (self.wall_contacts.pairs(), self.wall_contacts.results()),
+        }
+    }
+
+    /// The run guard's error, if it finds the state non-physical.
+    fn check_guard(&mut self) -> Result<(), DemError> {
+        let Some(mut guard) = self.guard.take() else {
+            return Ok(());
+        };
+        let found = guard.check(&self.guard_input());
+        self.guard = Some(guard);
+        self.trip(found)
+    }
+
+    /// The guard's overlap check alone, at build.
+    pub(crate) fn check_initial_overlaps(&self) -> Result<(), DemError> {
+        let found = self
+            .guard
+            .as_ref()
+            .and_then(|g| g.check_overlaps(&self.guard_input()));
+        self.trip(found)
+    }
+
+    fn trip(&self, found: Option<crate::TripReason>) -> Result<(), DemError> {
+        match found {
+            None => Ok(()),
+            Some(reason) => Err(DemError::Guard(Box::new(GuardTrip {
+                step: self.clock.steps,
+                time: self.clock.time,
+                reason,
+            }))),
+        }
     }
 
     /// An error naming the first particle with a non-finite state, if the energies are not

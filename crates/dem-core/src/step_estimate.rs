@@ -31,11 +31,17 @@
 //!   central differences of the force and torque on i: so every law, the user's own
 //!   included, is linearised as it is, normal and tangential parts alike (an incremental
 //!   tangential spring such as eq. 9's shows up as the part of ∂F/∂v that grows with Δt,
-//!   and is counted as a stiffness). For contacts spread evenly over the directions the
-//!   particle's own stiffness in translation is z_i·tr(K_ii)/2; neighbours moving against
-//!   it double it (their coupling blocks), so A_ii gets z_i·tr(K_ii)/m_i on x and y and
-//!   2·z_i·K_ii,φφ/Θ_i on φ, and the damping z_i·tr(C_ii)/m_i and 2·z_i·C_ii,φφ/Θ_i. A
-//!   face contact along the longest edge is the stiffest a convex particle can have (a
+//!   and is counted as a stiffness). The contact's normal, tangential and rotational
+//!   stiffness k_n, k_t, k_φ (and damping likewise) are then placed on the particle's own
+//!   faces where they hurt most: for each direction u (the face normals and 64 directions
+//!   over the half circle) the z_i faces whose contact stiffens u most, k_n(n·u)² +
+//!   k_t(1 − (n·u)²) each, are summed, a contact with another particle counted twice
+//!   (the partner moves against it: its coupling block) and one with a wall once, as many
+//!   as possible taken to be with particles; A_ii gets the largest sum over u divided by
+//!   m_i on x and y, and (2·z_particles + z_walls)·k_φ/Θ_i on φ. This is exact for two
+//!   equal particles face to face (ω² = 2k_n/m), a chain, a square between two walls
+//!   (2k_n/m) and the hexagonal pack (6(k_n + k_t)/m, the M point of its Brillouin zone).
+//!   A face contact along the longest edge is the stiffest a convex particle can have (a
 //!   vertex contact is softer: its contact line is short), and six equal neighbours are
 //!   the most that fit around a particle in 2-D.
 //! * **Bonds**, as they are: each bond's tangent stiffness
@@ -268,7 +274,13 @@ pub(crate) fn estimate<C: ContactLaw, B: CohesionModel, I: Integrator>(
         .into_par_iter()
         .map(|i| {
             let z = b.shapes[i].vertex_count().min(6).min(partners);
-            let (k, c) = anticipated_contacts(law, b, i, z as f64, input.dt);
+            // As many as can be are other particles (they move against it); the rest walls.
+            let with_particles = z.min(b.len() - 1);
+            let count = Anticipated {
+                particles: with_particles,
+                walls: z - with_particles,
+            };
+            let (k, c) = anticipated_contacts(law, b, i, count, input.dt);
             let plate = input.plate.map_or(0.0, |p| {
                 p.friction.stiffness() * b.shapes[i].area() / b.mass[i]
             });
@@ -327,9 +339,12 @@ impl<C: ContactLaw> Synthetic<'_, C> {
 }
 
 /// The mirror image of `shape` (about its centroid at the origin, unrotated) across the
-/// line of its longest edge, moved into it by `depth`: its vertices about its own centroid
-/// and that centroid.
-fn mirror_across_longest_edge(shape: &ConvexPolygon, depth: f64) -> Option<(Vec<DVec2>, DVec2)> {
+/// line of its longest edge, moved into it by `depth`: its vertices about its own centroid,
+/// that centroid, and the edge's outward normal.
+fn mirror_across_longest_edge(
+    shape: &ConvexPolygon,
+    depth: f64,
+) -> Option<(Vec<DVec2>, DVec2, DVec2)> {
     let v = shape.vertices();
     let n = v.len();
     let e = (0..n).max_by(|&a, &b| {
@@ -346,7 +361,7 @@ fn mirror_across_longest_edge(shape: &ConvexPolygon, depth: f64) -> Option<(Vec<
         .map(|&x| x - 2.0 * (x - p).dot(normal) * normal - depth * normal)
         .collect();
     let (mirror, centre) = ConvexPolygon::new_placed(&reflected).ok()?;
-    Some((mirror.vertices().to_vec(), centre))
+    Some((mirror.vertices().to_vec(), centre, normal))
 }
 
 /// The overlap depth of the synthetic contact, relative to the particle's equal-area
@@ -354,22 +369,31 @@ fn mirror_across_longest_edge(shape: &ConvexPolygon, depth: f64) -> Option<(Vec<
 /// friction capped by μ·f_n, are linearised at that load).
 const SYNTHETIC_DEPTH: f64 = 1e-4;
 
-/// ω² and γ rows of particle `i`'s translation and rotation from `z` anticipated face
+/// How many face contacts a particle is assumed to carry, and with what.
+#[derive(Clone, Copy)]
+struct Anticipated {
+    /// Contacts with other particles, which move against it.
+    particles: usize,
+    /// Contacts with walls.
+    walls: usize,
+}
+
+/// ω² and γ rows of particle `i`'s translation and rotation from its anticipated face
 /// contacts.
 fn anticipated_contacts<C: ContactLaw>(
     law: &C,
     b: &Bodies,
     i: usize,
-    z: f64,
+    count: Anticipated,
     dt: f64,
 ) -> ([f64; 2], [f64; 2]) {
-    if z == 0.0 {
+    if count.particles + count.walls == 0 {
         return ([0.0; 2], [0.0; 2]);
     }
     let shape = &b.shapes[i];
     let d = b.diameter[i];
     let depth = SYNTHETIC_DEPTH * d;
-    let Some((mirror, mirror_centre)) = mirror_across_longest_edge(shape, depth) else {
+    let Some((mirror, mirror_centre, normal)) = mirror_across_longest_edge(shape, depth) else {
         return ([0.0; 2], [0.0; 2]);
     };
     let me = b.properties(i);
@@ -382,46 +406,90 @@ fn anticipated_contacts<C: ContactLaw>(
         pair: ContactPair::Particles(i as u32, i as u32),
     };
     let dt1 = if dt.is_finite() && dt > 0.0 { dt } else { 1e-6 };
-    let dt2 = 2.0 * dt1;
     let r = b.radius[i].max(f64::MIN_POSITIVE);
-    // Steps: a hundredth of the overlap in position, a billionth of it per step in
-    // velocity (central differences are exact on the laws' linear branches; these steps
-    // keep the perturbed contact on the branch it starts on).
-    let dq = [1e-2 * depth, 1e-2 * depth, 1e-2 * depth / r];
-    let dv = [
-        1e-9 * depth / dt1,
-        1e-9 * depth / dt1,
-        1e-9 * depth / (dt1 * r),
-    ];
+    // The contact's stiffness and damping along its normal, its tangent and in rotation.
+    let axes = [normal.extend(0.0), normal.perp().extend(0.0), DVec3::Z / r];
     let mut stiffness = [0.0; 3];
     let mut damping = [0.0; 3];
-    for a in 0..3 {
-        let e = DVec3::AXES[a];
-        let k_q = -(synthetic.load(e * dq[a], DVec3::ZERO, dt1)[a]
-            - synthetic.load(-e * dq[a], DVec3::ZERO, dt1)[a])
-            / (2.0 * dq[a]);
-        let dfdv = |dt: f64| {
-            -(synthetic.load(DVec3::ZERO, e * dv[a], dt)[a]
-                - synthetic.load(DVec3::ZERO, -e * dv[a], dt)[a])
-                / (2.0 * dv[a])
-        };
-        let (j1, j2) = (dfdv(dt1), dfdv(dt2));
-        // ∂F/∂v = C + K_inc·Δt: the part that grows with Δt is an incremental spring.
-        let k_inc = (j2 - j1) / (dt2 - dt1);
-        stiffness[a] = (k_q + k_inc).max(0.0);
-        damping[a] = (j1 - k_inc * dt1).max(0.0);
+    for (a, e) in axes.into_iter().enumerate() {
+        (stiffness[a], damping[a]) = linearised(&synthetic, e, depth, dt1);
     }
+    // Rotation in units of the radius: back to N·m/rad.
+    let (k_rot, c_rot) = (stiffness[2] * r * r, damping[2] * r * r);
+    let normals = face_normals(shape);
+    let k = worst_direction(&normals, [stiffness[0], stiffness[1]], count);
+    let c = worst_direction(&normals, [damping[0], damping[1]], count);
+    let weight = (2 * count.particles + count.walls) as f64;
     let (m, inertia) = (b.mass[i], b.inertia[i]);
     (
-        [
-            z * (stiffness[0] + stiffness[1]) / m,
-            2.0 * z * stiffness[2] / inertia,
-        ],
-        [
-            z * (damping[0] + damping[1]) / m,
-            2.0 * z * damping[2] / inertia,
-        ],
+        [k / m, weight * k_rot / inertia],
+        [c / m, weight * c_rot / inertia],
     )
+}
+
+/// Stiffness and damping of the synthetic contact for a motion along `e` (a unit
+/// translation, or a rotation of one radius): central differences of the load, a
+/// hundredth of the overlap in position and a billionth of it per step in velocity
+/// (central differences are exact on the laws' linear branches; these steps keep the
+/// perturbed contact on the branch it starts on).
+fn linearised<C: ContactLaw>(
+    synthetic: &Synthetic<'_, C>,
+    e: DVec3,
+    depth: f64,
+    dt1: f64,
+) -> (f64, f64) {
+    let dt2 = 2.0 * dt1;
+    let (dq, dv) = (1e-2 * depth, 1e-9 * depth / dt1);
+    let along = |load: DVec3| load.dot(e);
+    let k_q = -(along(synthetic.load(e * dq, DVec3::ZERO, dt1))
+        - along(synthetic.load(-e * dq, DVec3::ZERO, dt1)))
+        / (2.0 * dq);
+    let dfdv = |dt: f64| {
+        -(along(synthetic.load(DVec3::ZERO, e * dv, dt))
+            - along(synthetic.load(DVec3::ZERO, -e * dv, dt)))
+            / (2.0 * dv)
+    };
+    let (j1, j2) = (dfdv(dt1), dfdv(dt2));
+    // ∂F/∂v = C + K_inc·Δt: the part that grows with Δt is an incremental spring.
+    let k_inc = (j2 - j1) / (dt2 - dt1);
+    ((k_q + k_inc).max(0.0), (j1 - k_inc * dt1).max(0.0))
+}
+
+/// The outward unit normals of a polygon's edges.
+fn face_normals(shape: &ConvexPolygon) -> Vec<DVec2> {
+    let v = shape.vertices();
+    (0..v.len())
+        .map(|k| -(v[(k + 1) % v.len()] - v[k]).perp().normalize_or_zero())
+        .collect()
+}
+
+/// Directions tried for the stiffest direction, besides the face normals.
+const DIRECTIONS: usize = 64;
+
+/// The largest stiffness in any direction u of `count` face contacts, each with normal
+/// and tangential parts `[normal, tangential]`, placed on the faces with outward `normals`
+/// where they stiffen u most; a contact with a particle counts twice (its partner moves
+/// against it: the coupling block), one with a wall once. Exact for two equal particles
+/// face to face, a chain, a square between walls and the hexagonal pack.
+fn worst_direction(normals: &[DVec2], parts: [f64; 2], count: Anticipated) -> f64 {
+    let [kn, kt] = parts;
+    let mut along = Vec::with_capacity(normals.len());
+    let sampled = (0..DIRECTIONS)
+        .map(|k| DVec2::from_angle(std::f64::consts::PI * k as f64 / DIRECTIONS as f64));
+    let mut worst = 0.0f64;
+    for u in normals.iter().copied().chain(sampled) {
+        along.clear();
+        along.extend(normals.iter().map(|n| {
+            let c2 = n.dot(u).powi(2);
+            kn * c2 + kt * (1.0 - c2)
+        }));
+        along.sort_by(|a, b| b.total_cmp(a));
+        let p = count.particles.min(along.len());
+        let w = count.walls.min(along.len() - p);
+        let total = 2.0 * along[..p].iter().sum::<f64>() + along[p..p + w].iter().sum::<f64>();
+        worst = worst.max(total);
+    }
+    worst
 }
 
 /// Whether degree of freedom `a` (x, y, φ) of particle `i` is free.

@@ -164,6 +164,10 @@ fn contact_is_off_while_bonded_when_the_model_says_so() {
                     .with_motion(Motion::Fixed),
             )
             .cohesion(model, vec![([0, 1], bond)])
+            // The fixed squares overlap: when the bond breaks, the contact starts with the
+            // elastic energy of that overlap, which the run guard rightly sees as energy
+            // without a source.
+            .unguarded()
             .dt(1e-6)
             .build()
             .unwrap()

@@ -71,8 +71,7 @@ fn an_undamped_pack_is_stable_at_the_estimate_and_grows_well_beyond_it() {
 #[test]
 fn a_face_contact_in_a_box_has_the_closed_form_frequency() {
     // A square in a box may touch four walls: four face contacts of k = t·E·b² on a mass
-    // ρ·b²·t. Translation along x feels two of them at a time, but the estimate's isotropic
-    // pack counts z·tr(K)/m = 4·k/m: ω = 2·√(k/m).
+    // ρ·b²·t. Translation along x feels two of them at a time: ω = √(2k/m), exactly.
     let (b, e, rho) = (0.01, 1e10, 1000.0);
     let law = Composite::new(FengOwen::new(e, 0.0).unwrap(), Frictionless);
     let mut builder = Simulation::builder(law)
@@ -86,7 +85,7 @@ fn a_face_contact_in_a_box_has_the_closed_form_frequency() {
         builder = builder.wall(Wall::half_plane(-0.6 * b * n, n).unwrap());
     }
     let est = builder.stable_dt().unwrap();
-    let omega = 2.0 * (e * b * b / (rho * b * b)).sqrt();
+    let omega = (2.0 * e * b * b / (rho * b * b)).sqrt();
     assert!(
         (est.omega - omega).abs() < 1e-6 * omega,
         "{} vs {omega}",
@@ -94,6 +93,54 @@ fn a_face_contact_in_a_box_has_the_closed_form_frequency() {
     );
     assert_eq!(est.dt, 2.0 / est.omega);
     assert_eq!(est.motion, ModeMotion::Translation);
+}
+
+#[test]
+fn two_squares_face_to_face_have_the_closed_form_frequency_and_limit() {
+    // Two equal squares face to face: one contact of k = t·E·b² between two masses m, the
+    // relative motion at ω = √(2k/m). The estimate is that mode.
+    let (b, e, rho) = (0.01, 1e10, 1000.0);
+    let law = Composite::new(FengOwen::new(e, 0.0).unwrap(), Frictionless);
+    let sq = ConvexPolygon::rectangle(b, b).unwrap();
+    let pair = Simulation::builder(law)
+        .particle(
+            Particle::new(sq.clone(), Pose::default(), rho)
+                .with_velocity(DVec2::new(1e-3, 0.0), 0.0),
+        )
+        .particle(Particle::new(
+            sq,
+            Pose::from_position(DVec2::new(0.999 * b, 0.0)),
+            rho,
+        ))
+        .integrator(VelocityVerlet)
+        .unguarded();
+    let est = pair.stable_dt().unwrap();
+    let omega = (2.0 * e * b * b / (rho * b * b)).sqrt();
+    assert!(
+        (est.omega - omega).abs() < 1e-6 * omega,
+        "{} vs {omega}",
+        est.omega
+    );
+    let worst = |factor: f64| {
+        let mut sim = pair
+            .clone()
+            .dt(factor * est.dt)
+            .unchecked_dt()
+            .build()
+            .unwrap();
+        let e0 = sim.energy().kinetic + sim.energy().elastic;
+        let mut worst = 0.0f64;
+        sim.run(2000, &mut |s: &Simulation<_, _, _>| {
+            worst = worst.max(s.energy().kinetic + s.energy().elastic)
+        })
+        .unwrap();
+        worst / e0
+    };
+    // At the estimate a collision's energy stays below the start; at 1.32 times it (where
+    // an estimate that took the partner for a wall put the limit) the collision creates
+    // more than half the energy again.
+    assert!(worst(0.98) < 1.0, "{}", worst(0.98));
+    assert!(worst(1.32) > 1.5, "{}", worst(1.32));
 }
 
 #[test]
