@@ -1,6 +1,7 @@
 //! Helpers shared by the examples.
 #![allow(dead_code)]
 
+pub mod chart;
 pub mod cli;
 pub mod svg;
 
