@@ -47,8 +47,8 @@ pub fn log_log_plot(
     series: &[LogSeries<'_>],
     notes: &[&str],
 ) -> String {
-    let (w, h) = (760.0, 520.0);
-    let (ml, mr, mt, mb) = (80.0, 230.0, 40.0, 60.0);
+    let (w, h) = (840.0, 520.0);
+    let (ml, mr, mt, mb) = (80.0, 290.0, 40.0, 60.0);
     let pts = series
         .iter()
         .flat_map(|s| s.points.iter())
