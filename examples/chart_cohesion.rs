@@ -76,8 +76,11 @@ fn centre(c: usize, r: usize) -> DVec2 {
     DVec2::new((c as f64 + 0.5) * H, (r as f64 + 0.5) * H)
 }
 
+/// Bonds as the builder takes them: pair and bond.
+type BondList<M> = Vec<([u32; 2], <M as CohesionModel>::Bond)>;
+
 /// Every shared edge of the bar, bonded by `model`, sorted by pair.
-fn bar_bonds<M: CohesionModel>(model: &M) -> Result<Vec<([u32; 2], M::Bond)>, DemError> {
+fn bar_bonds<M: CohesionModel>(model: &M) -> Result<BondList<M>, DemError> {
     let mut bonds = Vec::new();
     for r in 0..ROWS {
         for c in 0..COLS {
