@@ -128,6 +128,7 @@ struct Pull {
     wall: f64,
     per_particle_step: f64,
     steps: u64,
+    dt: f64,
 }
 
 /// Pulls the bar so that the whole elongation to failure takes `steps` steps.
@@ -185,6 +186,7 @@ fn pull<M: CohesionModel + Clone>(
                 wall,
                 per_particle_step: wall / (n as f64 * sim.particle_count() as f64),
                 steps: n,
+                dt,
             }));
         }
     }
@@ -204,6 +206,7 @@ fn study<M: CohesionModel + Clone>(case: &Case<M>) -> Result<[Vec<(f64, f64)>; 2
                 points[0].push((p.wall, ep));
                 points[1].push((p.wall, ed));
                 vec![
+                    chart::cell(p.dt),
                     format!("{}", p.steps),
                     chart::cell(p.peak),
                     chart::cell(ep),
@@ -258,6 +261,7 @@ fn run(o: &Options) -> Result<(), DemError> {
         chart::header(&[
             "model",
             "N",
+            "Δt (s)",
             "steps run",
             "peak load (N)",
             "|Δ peak|/peak",

@@ -45,7 +45,7 @@ const E_N: f64 = 1e12;
 const ZETA: f64 = 0.1;
 
 /// Multiples of the estimate the impacts run at.
-const IMPACT_FACTORS: [f64; 9] = [0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 1.5, 2.0, 4.0];
+const IMPACT_FACTORS: [f64; 10] = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 1.5, 2.0, 4.0];
 /// Multiples of the estimate the pack runs at.
 const PACK_FACTORS: [f64; 9] = [0.03, 0.06, 0.125, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0];
 
@@ -399,7 +399,7 @@ fn run(o: &Options) -> Result<(), DemError> {
         })
         .collect();
     let svg = chart::log_log_plot(
-        "Impacts: error against cost (Δt from 0.003 to 4 × estimate)",
+        "Impacts: error against cost (Δt from 0.001 to 4 × estimate)",
         "wall time per simulated second (s)",
         "relative error of e or t_c",
         &series,
