@@ -180,13 +180,20 @@ pub fn cell(v: f64) -> String {
     }
 }
 
+/// A table cell's text with its bars escaped (|Δe| would end the cell).
+fn escaped(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
 /// One Markdown table row.
 pub fn row(cells: &[String]) -> String {
+    let cells: Vec<String> = cells.iter().map(|c| escaped(c)).collect();
     format!("| {} |", cells.join(" | "))
 }
 
 /// The header and separator of a Markdown table.
 pub fn header(names: &[&str]) -> String {
+    let names: Vec<String> = names.iter().map(|n| escaped(n)).collect();
     let sep: Vec<&str> = names.iter().map(|_| "---").collect();
     format!("| {} |\n| {} |", names.join(" | "), sep.join(" | "))
 }
