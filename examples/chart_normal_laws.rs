@@ -226,7 +226,8 @@ struct PairRecord {
     offset: DVec2,
 }
 
-/// Records the particle pairs in contact over `steps` steps of the pack.
+/// Records the particle pairs in contact over `steps` steps of the pack (fewer if a step
+/// fails: the error is printed and the frames so far are kept).
 fn record_pairs(dt: f64, steps: u64) -> Result<Vec<Vec<PairRecord>>, DemError> {
     let mut sim = pack(FengOwen::new(2e11, 0.0)?)?
         .dt(dt)
@@ -241,7 +242,11 @@ fn record_pairs(dt: f64, steps: u64) -> Result<Vec<Vec<PairRecord>>, DemError> {
     let mut frames = Vec::new();
     let mut slots: HashMap<[u32; 2], usize> = HashMap::new();
     for _ in 0..steps {
-        sim.step()?;
+        if let Err(e) = sim.step() {
+            // Replay what was recorded before the run failed.
+            eprintln!("recording stopped after {} steps: {e}", frames.len());
+            break;
+        }
         let frame = sim
             .contacts()
             .iter()
