@@ -19,9 +19,10 @@
 //!   0.1 m/s, no damping. A right-angled corner pressed in by δ overlaps A₀ = δ² with a
 //!   contact line b₀ = 2δ, so F = E_n·A₀·b₀ = 2E_n·δ³ (potential ½E_n·δ⁴): e = 1 and
 //!   t_c = 2(δ_max/v₀)·∫₀¹ dx/√(1 − x⁴), δ_max = (m v₀²/E_n)^¼.
-//! * **pack**: 100 random polygons (5–8 vertices, ~1 cm) thrown about in a closed box they
-//!   fill to about 60 %, undamped: kinetic + elastic energy is conserved, its relative
-//!   change over `--steps` steps (default 100 000, the length) is the error.
+//! * **pack**: 100 random polygons (5–8 vertices, mean radius 4.5 mm) on a 1 cm grid in a
+//!   closed 10 cm box, thrown at 0.5 m/s with spins up to 25 rad/s, Feng–Owen without
+//!   damping: kinetic + elastic energy is conserved, its relative change over `--steps`
+//!   steps (default 100 000, the length) is the error.
 //!
 //! Cost is the wall time per simulated second, measured with `std::time::Instant` around
 //! the stepping loop on the machine that runs it (one machine's timing). A run that fails
