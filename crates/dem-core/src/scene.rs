@@ -141,5 +141,9 @@ fn validate_particle(p: &Particle) -> Result<(), InvalidValue> {
     ] {
         InvalidValue::finite(PARTICLE, name, v)?;
     }
+    // A shape so small (or a density so low) that its mass or polar moment underflows
+    // would fail only at the first step, as a division by zero.
+    InvalidValue::positive(PARTICLE, "mass", p.mass())?;
+    InvalidValue::positive(PARTICLE, "inertia", p.inertia())?;
     p.motion.validate()
 }

@@ -68,3 +68,24 @@ fn a_missing_time_step_and_missing_particles_are_named() {
         "{err}"
     );
 }
+
+#[test]
+fn a_particle_whose_mass_properties_underflow_is_refused() {
+    // A square of 1e-161 m: its area (1e-322) is still positive, its polar moment
+    // (~1e-644) is zero in f64.
+    let tiny = ConvexPolygon::rectangle(1e-161, 1e-161).unwrap();
+    let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    let err = Simulation::builder(law)
+        .particle(Particle::new(tiny, Pose::default(), 1000.0))
+        .dt(1e-6)
+        .build()
+        .unwrap_err();
+    let DemError::InvalidParticle { index, source } = err else {
+        panic!("{err}");
+    };
+    assert_eq!(index, 0);
+    assert!(
+        source.name == "mass" || source.name == "inertia",
+        "{source}"
+    );
+}
