@@ -28,7 +28,8 @@
 //! (E_n = 1e8 Pa), no damping; velocity Verlet at half each scene's estimate
 //! (`SimulationBuilder::stable_dt`), one thread. Cost is the wall time of the test until
 //! the cross-section has failed (std::time::Instant, one machine's timing). A step that
-//! returns `Err` is reported as unstable. Prints Markdown tables; writes
+//! returns `Err` (a trip of the run guard, on by default, or a non-finite state) is
+//! reported as unstable. Prints Markdown tables; writes
 //! `chart_cohesion.svg` to `--out` (default `docs/figures`).
 
 mod common;
@@ -173,7 +174,7 @@ fn pull<M: CohesionModel + Clone>(
     let limit = 3 * steps + 1000;
     for _ in 0..limit {
         if let Err(e) = sim.step() {
-            return Ok(Err(format!("unstable: {e}")));
+            return Ok(Err(chart::failure(&e)));
         }
         let load: f64 = right.iter().map(|&i| -sim.force(i as usize).x).sum();
         peak = peak.max(load);

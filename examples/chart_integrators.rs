@@ -26,7 +26,12 @@
 //!
 //! Cost is the wall time per simulated second, measured with `std::time::Instant` around
 //! the stepping loop on the machine that runs it (one machine's timing). A run that fails
-//! (a step returns `Err`, or the energy grows tenfold) is reported as unstable. Prints
+//! (a step returns `Err`, or the energy grows tenfold) is reported as unstable. The run
+//! guard is on, as by default: a run whose energy balance grows by more than half the
+//! energy that passed through it (energy without a source) is stopped, and its row names
+//! the step and the fraction reached. This chart measures the energy an integrator
+//! creates, so a trip is the finding (energy created beyond the guard's limit at that Δt),
+//! and no run is built `.unguarded()`. Prints
 //! Markdown tables; writes `chart_integrators_impact.svg` and `chart_integrators_pack.svg`
 //! to `--out` (default `docs/figures`).
 
@@ -130,7 +135,7 @@ where
     let mut touched = false;
     let clock = Instant::now();
     for _ in 0..max_steps {
-        sim.step().map_err(|e| format!("unstable: {e}"))?;
+        sim.step().map_err(|e| chart::failure(&e))?;
         let e = sim.energy().kinetic + sim.energy().elastic;
         if !e.is_finite() || e > 10.0 * e0 {
             return Err("unstable: energy grew tenfold".into());
@@ -306,7 +311,7 @@ fn pack_run<I: Integrator + Clone>(
     });
     let wall = clock.elapsed().as_secs_f64();
     if let Err(e) = run {
-        return Ok(Err(format!("unstable: {e}")));
+        return Ok(Err(chart::failure(&e)));
     }
     if blown {
         return Ok(Err("unstable: energy grew tenfold".into()));

@@ -22,7 +22,8 @@
 //!   the force pass does); time per call and the largest difference of the areas.
 //!
 //! Wall times are measured with `std::time::Instant` on one thread of the machine that runs
-//! it (one machine's timing). A run whose step returns `Err` is reported as unstable.
+//! it (one machine's timing). A run whose step returns `Err` (a trip of the run guard, on
+//! by default, or a non-finite state) is reported as unstable.
 //! Prints Markdown tables; writes `chart_normal_laws.svg` to `--out` (default
 //! `docs/figures`).
 
@@ -116,7 +117,7 @@ fn rotating_impact<C: ContactLaw>(
     let max_steps = (0.5 / sim.dt()) as u64;
     let clock = Instant::now();
     for _ in 0..max_steps {
-        sim.step().map_err(|e| format!("unstable: {e}"))?;
+        sim.step().map_err(|e| chart::failure(&e))?;
         let e = sim.energy().kinetic;
         if !e.is_finite() || e > 10.0 * e0 {
             return Err("unstable: energy grew tenfold".into());
@@ -202,7 +203,7 @@ fn cost_per_contact<C: ContactLaw + Clone>(
         });
         let wall = clock.elapsed().as_secs_f64();
         if let Err(e) = run {
-            return Ok(Err(format!("unstable: {e}")));
+            return Ok(Err(chart::failure(&e)));
         }
         let r = (
             wall / contacts.max(1) as f64,

@@ -180,6 +180,31 @@ pub fn cell(v: f64) -> String {
     }
 }
 
+/// The table text of a run that failed: for a run guard trip its step and reason, the
+/// energy reason shortened to the fraction it reached (the rest of the guard's message is
+/// advice for an interactive user).
+pub fn failure(e: &dem_core::DemError) -> String {
+    use dem_core::{DemError, TripReason};
+    match e {
+        DemError::Guard(trip) => {
+            let why = match trip.reason {
+                TripReason::EnergyWithoutSource {
+                    residual,
+                    scale,
+                    limit,
+                    ..
+                } => format!(
+                    "energy without a source, {:.2} of the energy passed (limit {limit})",
+                    residual / scale
+                ),
+                other => other.to_string(),
+            };
+            format!("unstable: run guard at step {}: {why}", trip.step)
+        }
+        other => format!("unstable: {other}"),
+    }
+}
+
 /// A table cell's text with its bars escaped (|Δe| would end the cell).
 fn escaped(text: &str) -> String {
     text.replace('|', "\\|")
