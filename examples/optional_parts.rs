@@ -13,7 +13,19 @@
 //! falls on all of them alike. The table gives each variant's cost per particle-step in its
 //! best round and its cost against the bare simulation (guard off, no observer,
 //! `NoCohesion`, no plate): the ratio of the best rounds (the figure least touched by other
-//! load), and the median, smallest and largest of the per-round ratios.
+//! load), and the median, smallest and largest of the per-round ratios (against the
+//! first variant run, `bare` unless `--only` leaves it out).
+//!
+//! On a shared machine wall time is noisy; instruction counts are not. `--only NAME` runs
+//! only the variants whose name starts with NAME, so that under callgrind
+//!
+//! ```text
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
+//!     target/release/examples/optional_parts --rounds 1 --steps 200 --only "run guard"
+//! ```
+//!
+//! minus the same with `--steps 0` (the build and the settling) is the instruction count
+//! of 200 steps (see `docs/performance.md`).
 
 mod common;
 
@@ -109,23 +121,32 @@ fn median(v: &mut [f64]) -> f64 {
 struct Options {
     rounds: usize,
     steps: u64,
+    /// Run only the variants whose name starts with this (for instruction counts).
+    only: Option<String>,
 }
 
 fn options() -> Result<Options, String> {
     let mut o = Options {
         rounds: 15,
         steps: 200,
+        only: None,
     };
     let mut args = Args::new();
     while let Some(flag) = args.flag() {
         match flag.as_str() {
             "--rounds" => o.rounds = args.parse(&flag)?,
             "--steps" => o.steps = args.parse(&flag)?,
-            other => return Err(unknown(other, "optional_parts [--rounds N] [--steps K]")),
+            "--only" => o.only = Some(args.value(&flag)?),
+            other => {
+                return Err(unknown(
+                    other,
+                    "optional_parts [--rounds N] [--steps K] [--only NAME]",
+                ));
+            }
         }
     }
-    if o.rounds == 0 || o.steps == 0 {
-        return Err("--rounds and --steps must be positive".into());
+    if o.rounds == 0 {
+        return Err("--rounds must be positive".into());
     }
     Ok(o)
 }
@@ -166,6 +187,9 @@ fn run(o: &Options) -> Result<(), DemError> {
             false,
         ),
     ];
+    if let Some(only) = &o.only {
+        variants.retain(|v| v.name.starts_with(only.as_str()));
+    }
     println!(
         "{n} hexagons, {} contacts, one thread, {rounds} rounds of {steps} steps per variant",
         settled.contact_count()
@@ -176,6 +200,9 @@ fn run(o: &Options) -> Result<(), DemError> {
             (v.step)(steps)?;
             v.seconds.push(t.elapsed().as_secs_f64());
         }
+    }
+    if variants.is_empty() || steps == 0 {
+        return Ok(());
     }
     let base_times = variants[0].seconds.clone();
     let base_best = base_times.iter().copied().fold(f64::INFINITY, f64::min);

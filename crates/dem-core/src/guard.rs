@@ -33,7 +33,8 @@
 //!
 //! **Cost.** The checks read what the step has computed anyway: one pass over the
 //! particles and one over the touching pairs, against a step that computes every contact;
-//! `cargo bench --bench guard` measures it (figures in `docs/performance.md`).
+//! `cargo run --release --example optional_parts` measures it against the bare step
+//! (figures in `docs/performance.md`).
 //!
 //! The guard is on by default.
 //! [`SimulationBuilder::guard`](crate::SimulationBuilder::guard) sets its limits,
