@@ -7,6 +7,10 @@
 //!   --speed V          speed of the upper row in m/s (default 3.3e-5, the paper's)
 //!   --displacement D   stop at this displacement of the upper row in m (default 0.004)
 //!   --damping G        normal contact damping γ_n in 1/s (default 0)
+//!   --damage-strain E0 ε₀ of the glue (default 1.1e-3, the paper's)
+//!   --failure-strain EM ε_m of the glue (default 0.23, the paper's)
+//!   --study            the parameter study of Section 6.2.2 instead of one run: ε₀ and
+//!                      ε_m each varied alone (see below)
 //!   --out DIR          output folder (default out/glued_nuts)
 //! ```
 //!
@@ -38,6 +42,15 @@
 //! between the centres it joins, coloured by its damage (Fig. 26b):
 //! `specimen_undeformed.svg`, `specimen_peak.svg` (just past the peak load),
 //! `specimen_softening.svg` (the load fallen to half the peak), `specimen_failed.svg`.
+//!
+//! With `--study` it runs the paper's parameter study instead: "a higher ε₀ leads to a
+//! higher failure load and a steeper descent, a higher ε_m increases the dissipated energy
+//! without changing the peak". ε₀ takes ½, 1, 2 and 4 times the paper's value at the
+//! paper's ε_m, then ε_m ½, 1 and 2 times the paper's at the paper's ε₀, each run until the
+//! glue has failed (up to 12 mm). It prints a table (peak load, displacement at the peak,
+//! the descent's secant slope from the peak to half of it, the energy the glue dissipated,
+//! the work of the upper row) and writes `study.csv`, `study_damage_strain.svg` and
+//! `study_failure_strain.svg` (the load–displacement curves of each sweep).
 
 mod common;
 
@@ -55,6 +68,9 @@ struct Options {
     speed: f64,
     displacement: f64,
     damping: f64,
+    damage_strain: f64,
+    failure_strain: f64,
+    study: bool,
     out: PathBuf,
 }
 
@@ -63,6 +79,9 @@ fn options() -> Result<Options, String> {
         speed: 3.3e-5,
         displacement: 0.004,
         damping: 0.0,
+        damage_strain: DamageBeamParameters::glued_nuts().damage_strain(),
+        failure_strain: DamageBeamParameters::glued_nuts().failure_strain(),
+        study: false,
         out: PathBuf::from("out/glued_nuts"),
     };
     let mut args = Args::new();
@@ -71,11 +90,15 @@ fn options() -> Result<Options, String> {
             "--speed" => o.speed = args.positive(&flag)?,
             "--displacement" => o.displacement = args.positive(&flag)?,
             "--damping" => o.damping = args.non_negative(&flag)?,
+            "--damage-strain" => o.damage_strain = args.positive(&flag)?,
+            "--failure-strain" => o.failure_strain = args.positive(&flag)?,
+            "--study" => o.study = true,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
             other => {
                 return Err(cli::unknown(
                     other,
-                    "usage: glued_nuts [--speed V] [--displacement D] [--damping G] [--out DIR]",
+                    "usage: glued_nuts [--speed V] [--displacement D] [--damping G] \
+                     [--damage-strain E0] [--failure-strain EM] [--study] [--out DIR]",
                 ));
             }
         }
@@ -109,9 +132,38 @@ fn main() {
 
 fn run(o: &Options) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
+    if o.study {
+        return study(o);
+    }
+    let glue = DamageBeamParameters::new(
+        DamageBeamParameters::glued_nuts().elasticity(),
+        o.damage_strain,
+        o.failure_strain,
+    )?;
+    simulate(o, glue, o.displacement, Some(&o.out)).map(|_| ())
+}
+
+/// What one run found.
+struct Outcome {
+    records: Vec<Record>,
+    peak: Record,
+    /// Energy dissipated by the glue's damage and by its breaking (J).
+    dissipated: f64,
+    /// Work done by the upper row (J).
+    work: f64,
+}
+
+/// One compression with the glue `glue`, up to `displacement` or until the glue has
+/// failed; with `out`, its progress, pictures and files.
+fn simulate(
+    o: &Options,
+    glue: DamageBeamParameters,
+    displacement: f64,
+    out: Option<&Path>,
+) -> Result<Outcome, DemError> {
     let started = Instant::now();
     let specimen = glued_nut_specimen()?;
-    let model = DamageBeam::new(DamageBeamParameters::glued_nuts());
+    let model = DamageBeam::new(glue);
     let bonds = bonds_from_adjacency(&model, &specimen, THICKNESS)?;
     let (top, bottom) = (group(&specimen, "top")?, group(&specimen, "bottom")?);
     let law: Law = Composite::new(
@@ -131,18 +183,27 @@ fn run(o: &Options) -> Result<(), DemError> {
         .dt(DT)
         .build()?;
     let height = specimen.outline().aabb().max.y;
-    println!(
-        "glued_nuts: {} nuts, {} glue beams, {} loaded, {:.1} cm high, speed {:e} m/s, Δt = {DT:e} s",
-        sim.particle_count(),
-        sim.bond_count(),
-        top.len(),
-        height * 1e2,
-        o.speed
-    );
     let frame = Frame {
         max: specimen.outline().aabb().max,
     };
-    frame.draw(&sim, &o.out.join("specimen_undeformed.svg"), "undeformed")?;
+    let draw = |sim: &Sim, name: &str, stage: &str| -> std::io::Result<()> {
+        match out {
+            Some(dir) => frame.draw(sim, &dir.join(name), stage),
+            None => Ok(()),
+        }
+    };
+    let verbose = out.is_some();
+    if verbose {
+        println!(
+            "glued_nuts: {} nuts, {} glue beams, {} loaded, {:.1} cm high, speed {:e} m/s, Δt = {DT:e} s",
+            sim.particle_count(),
+            sim.bond_count(),
+            top.len(),
+            height * 1e2,
+            o.speed
+        );
+    }
+    draw(&sim, "specimen_undeformed.svg", "undeformed")?;
     let y0: Vec<f64> = top.iter().map(|&i| sim.position(i as usize).y).collect();
     let mut records: Vec<Record> = Vec::new();
     let mut csv = String::from(
@@ -191,21 +252,17 @@ fn run(o: &Options) -> Result<(), DemError> {
         if r.load > peak.load {
             peak = r;
         } else if !peak_drawn && r.load < 0.95 * peak.load {
-            frame.draw(&sim, &o.out.join("specimen_peak.svg"), "just past the peak")?;
+            draw(&sim, "specimen_peak.svg", "just past the peak")?;
             peak_drawn = true;
         } else if peak_drawn && !softened_drawn && r.load < 0.5 * peak.load {
-            frame.draw(
-                &sim,
-                &o.out.join("specimen_softening.svg"),
-                "softening, half the peak",
-            )?;
+            draw(&sim, "specimen_softening.svg", "softening, half the peak")?;
             softened_drawn = true;
         }
         records.push(r);
         // Done at the displacement asked for, or when the glue has failed: the load has
         // fallen below 1 % of the peak.
-        let done = u >= o.displacement || (peak_drawn && r.load < 0.01 * peak.load);
-        if u >= next_report || done {
+        let done = u >= displacement || (peak_drawn && r.load < 0.01 * peak.load);
+        if verbose && (u >= next_report || done) {
             println!(
                 "u = {:6.3} mm  load = {:8.5} N  lower row = {:8.5} N  damaged {:2}  broken {:2}  ({:.1} s)",
                 u * 1e3,
@@ -221,8 +278,18 @@ fn run(o: &Options) -> Result<(), DemError> {
             break;
         }
     }
-    frame.draw(&sim, &o.out.join("specimen_failed.svg"), "failed")?;
-    std::fs::write(o.out.join("load_displacement.csv"), &csv)?;
+    draw(&sim, "specimen_failed.svg", "failed")?;
+    let outcome = Outcome {
+        peak,
+        dissipated: sim.energy().bond_dissipation,
+        work: sim.energy().driver_work,
+        records,
+    };
+    let Some(out) = out else {
+        return Ok(outcome);
+    };
+    let records = &outcome.records;
+    std::fs::write(out.join("load_displacement.csv"), &csv)?;
     let mut beams = String::from("i,j,angle_deg,damage\n");
     for ([i, j], beam) in sim.bond_states() {
         let d = specimen.cells()[j as usize].centroid - specimen.cells()[i as usize].centroid;
@@ -233,7 +300,7 @@ fn run(o: &Options) -> Result<(), DemError> {
             beam.damage()
         );
     }
-    std::fs::write(o.out.join("beams.csv"), beams)?;
+    std::fs::write(out.join("beams.csv"), beams)?;
     let curve: Vec<(f64, f64)> = records
         .iter()
         .map(|r| (r.displacement * 1e3, r.load))
@@ -243,7 +310,7 @@ fn run(o: &Options) -> Result<(), DemError> {
         .map(|r| (r.displacement * 1e3, r.floor))
         .collect();
     std::fs::write(
-        o.out.join("load_displacement.svg"),
+        out.join("load_displacement.svg"),
         svg::line_plot(
             "Glued nuts: load on the upper row against its displacement",
             "displacement of the upper row (mm)",
@@ -275,8 +342,105 @@ fn run(o: &Options) -> Result<(), DemError> {
         "{} steps in {:.1} s; output in {}",
         sim.step_count(),
         started.elapsed().as_secs_f64(),
-        o.out.display()
+        out.display()
     );
+    Ok(outcome)
+}
+
+/// Colours of the curves of one sweep.
+const COLOURS: [&str; 4] = ["#2471a3", "#c0392b", "#229954", "#7d3c98"];
+
+/// The parameter study: ε₀ and ε_m each varied alone around the paper's values.
+fn study(o: &Options) -> Result<(), DemError> {
+    let paper = DamageBeamParameters::glued_nuts();
+    let (e0, em) = (paper.damage_strain(), paper.failure_strain());
+    let sweeps: [(&str, &str, Vec<(f64, f64)>); 2] = [
+        (
+            "damage_strain",
+            "ε₀",
+            [0.5, 1.0, 2.0, 4.0].iter().map(|f| (f * e0, em)).collect(),
+        ),
+        (
+            "failure_strain",
+            "ε_m",
+            [0.5, 1.0, 2.0].iter().map(|f| (e0, f * em)).collect(),
+        ),
+    ];
+    println!(
+        "| varied | ε₀ | ε_m | peak load (N) | u at peak (mm) | descent, peak to half (N/mm) | glue dissipation (mJ) | work of the upper row (mJ) | broken at the end |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let mut csv = String::from(
+        "varied,damage_strain,failure_strain,peak_N,u_peak_m,descent_N_per_m,dissipated_J,work_J,broken\n",
+    );
+    for (name, symbol, cases) in &sweeps {
+        let mut curves: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+        for &(d, f) in cases {
+            let glue = DamageBeamParameters::new(paper.elasticity(), d, f)?;
+            let run = simulate(o, glue, 0.012, None)?;
+            let p = run.peak;
+            // Secant slope of the descent: from the peak to the first record at half of it.
+            let half = run
+                .records
+                .iter()
+                .find(|r| r.time > p.time && r.load < 0.5 * p.load);
+            let descent = half.map_or(f64::NAN, |h| {
+                (p.load - h.load) / (h.displacement - p.displacement)
+            });
+            let broken = run.records.last().map_or(0, |r| r.broken);
+            println!(
+                "| {symbol} | {d:.3e} | {f:.3} | {:.4} | {:.3} | {:.3} | {:.3} | {:.3} | {broken} |",
+                p.load,
+                p.displacement * 1e3,
+                descent * 1e-3,
+                run.dissipated * 1e3,
+                run.work * 1e3
+            );
+            let _ = writeln!(
+                csv,
+                "{name},{d:e},{f:e},{:e},{:e},{descent:e},{:e},{:e},{broken}",
+                p.load, p.displacement, run.dissipated, run.work
+            );
+            let label = format!(
+                "{symbol} = {}",
+                if *name == "damage_strain" {
+                    format!("{d:.2e}")
+                } else {
+                    format!("{f:.3}")
+                }
+            );
+            curves.push((
+                label,
+                run.records
+                    .iter()
+                    .map(|r| (r.displacement * 1e3, r.load))
+                    .collect(),
+            ));
+        }
+        let series: Vec<svg::Series<'_>> = curves
+            .iter()
+            .zip(COLOURS)
+            .map(|((label, points), color)| svg::Series {
+                name: label,
+                points,
+                color,
+            })
+            .collect();
+        std::fs::write(
+            o.out.join(format!("study_{name}.svg")),
+            svg::line_plot(
+                &format!(
+                    "Glued nuts: load against displacement for {} values of {symbol}",
+                    curves.len()
+                ),
+                "displacement of the upper row (mm)",
+                "load (N)",
+                &series,
+            ),
+        )?;
+    }
+    std::fs::write(o.out.join("study.csv"), csv)?;
+    println!("output in {}", o.out.display());
     Ok(())
 }
 
