@@ -203,7 +203,10 @@ impl GearState {
 ///
 /// For ζ ≥ 0.3 the limits are ζωΔt ≈ 0.074–0.081: strong damping, not the
 /// stiffness, limits the step. The paper's γₙ = 10⁵ s⁻¹ (eq. 5, 2ζω = γₙ)
-/// with Δt = 10⁻⁶ s gives ζωΔt = 0.05, inside these limits.
+/// with Δt = 10⁻⁶ s gives ζωΔt = 0.05 for one pair, inside these limits; the most
+/// damped mode of a dense pack, about six such contacts on a particle, has
+/// γΔt ≈ 0.30 and is not. [`GearPc5Damped`](crate::GearPc5Damped) is stable there
+/// (the crate docs, "Gear with strong damping").
 ///
 /// # Changing Δt
 ///

@@ -1,5 +1,6 @@
 //! Time integrators for rigid polygonal particles in 2-D: Gear's fifth-order
-//! predictor–corrector ([`GearPc5`]) and velocity Verlet ([`VelocityVerlet`]).
+//! predictor–corrector ([`GearPc5`]), its variant for strong damping
+//! ([`GearPc5Damped`]) and velocity Verlet ([`VelocityVerlet`]).
 //!
 //! # Overview
 //!
@@ -27,6 +28,7 @@
 //! | [`VelocityVerlet`] | 2 | 2 (exact; 2.0000 measured) | 2.0000 |
 //! | [`GearPc5::new`] (α₀ = 3/16) | 5 | 0.3130 | 0.386 |
 //! | [`GearPc5::position_only`] (α₀ = 3/20) | 6 in q (5 in v) for ẍ = f(x); 5 with velocity-dependent forces | none: ρ > 1 for every Δt > 0 | 0.343 |
+//! | [`GearPc5Damped`] (α₀ = 3/16, forces see v + aΔt) | 5 for ẍ = f(x) (bit for bit [`GearPc5`]); 2 with velocity-dependent forces | 0.3130 | 0.386 |
 //!
 //! ρ is the spectral radius of the one-step amplification matrix of
 //! ẍ = −ω²x. All figures come from `tests/harmonic_oscillator.rs`:
@@ -38,7 +40,39 @@
 //! [`VelocityVerlet`].
 //!
 //! With physical damping (every DEM contact of eq. 5 and 7 has some) the
-//! limits change: see [`GearPc5`], section "Stability".
+//! limits change: see [`GearPc5`], section "Stability". For damping alone
+//! (ẍ = −γẋ) the limits are γΔt ≤ 2 for Verlet, **0.163** for [`GearPc5`] and
+//! **1.314** for [`GearPc5Damped`].
+//!
+//! # Gear with strong damping
+//!
+//! The paper runs Gear at Δt = 10⁻⁶ s with γₙ = 10⁵ 1/s (Section 5.5). Read as
+//! eq. 5 and 7 write it, f = M_eff·γₙ·vₙ, γₙ is a rate (1/s) and is the damping
+//! rate of the relative motion of one pair: γΔt = 0.10, inside [`GearPc5`]'s
+//! limit. A particle of a dense pack carries about six such dashpots, and its most
+//! damped mode has γ ≈ 3γₙ (each contact's M_eff = m/2 on one particle's mass),
+//! γΔt ≈ 0.30: beyond the limit 0.163, so the textbook corrector (force at the
+//! predicted velocity) grows there by about 1.4× per step. [`GearPc5`] is that
+//! textbook corrector; [`GearPc5Damped`] lets the force pass see the Euler velocity
+//! v + aΔt instead, which is stable to γΔt = 1.314 at the price of second order
+//! with damping (its docs derive both and compare the candidates). The paper's
+//! text does not say which velocity its damping saw; a code that evaluates the
+//! damping with a lower-order velocity (the previous step's, say, stable to
+//! γΔt = 1.372) runs the paper's settings without trouble.
+//!
+//! Could γₙ mean something else? The paper prints "γₙ = 10⁵" without a unit. As a
+//! rate it is unit-free across the paper's own system (kN, cm, g, s), since
+//! seconds are seconds. A damping per unit overlap area, f = M_eff·γₙ·A₀·vₙ
+//! (γₙ in 1/(s·cm²)), would be far weaker: in the dense biaxial test (cells of
+//! about 1 cm², d_c ≈ 0.57 cm, E_n = 100 kN/cm², side pressure q = 1 kN/cm²,
+//! so a contact force of about q·d ≈ 1.1 kN per cm of thickness) eq. 5 gives
+//! A₀ = f·d_c/E_n ≈ 6·10⁻³ cm², a rate of about 600 1/s, γΔt ≈ 6·10⁻⁴: an
+//! almost elastic contact (ζ ≈ 0.005) and stable for any of these methods. As a
+//! rate, γₙ = 10⁵ 1/s makes one face contact of such cells (ω ≈ 7·10⁴ 1/s)
+//! damped at ζ = γₙ/2ω ≈ 0.7, a restitution of a few per cent: what a
+//! quasi-static test wants. Eq. 5 and 7 as written
+//! have no A₀ in the damping term, so this library takes γₙ as the rate; the other
+//! reading cannot be excluded from the text alone.
 //!
 //! ```
 //! use dem_integrate::Dof;
@@ -62,6 +96,11 @@
 //!   (eq. 7 without damping). It sees velocity-dependent forces only at the
 //!   half-step velocity, which makes it first-order accurate for damped
 //!   contacts.
+//! - [`GearPc5Damped`] is [`GearPc5`] for strongly damped packs (the paper's
+//!   γₙ = 10⁵ 1/s at Δt = 10⁻⁶ s): the same method for forces of the positions,
+//!   stable with damping up to γΔt = 1.314 instead of 0.163, but second order
+//!   (not fifth) in the damped motion. Use it where the step estimate of a
+//!   [`GearPc5`] scene is set by damping.
 //! - [`GearPc5::position_only`] (α₀ = 3/20) is for forces that depend on
 //!   positions only; it is one order more accurate in q there, but its
 //!   amplitude grows slowly (|λ| − 1 ≈ 0.07 (ωΔt)⁸ per step) without damping.
@@ -159,10 +198,12 @@
 //! (`cargo test --example custom_integrator`).
 
 mod gear;
+mod gear_damped;
 pub mod stability;
 mod verlet;
 
 pub use gear::{ForceDependence, GearPc5, GearState};
+pub use gear_damped::{GearDampedState, GearPc5Damped};
 pub use verlet::{VelocityVerlet, VerletState};
 
 use glam::DVec3;

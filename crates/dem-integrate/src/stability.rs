@@ -15,7 +15,8 @@
 //! * [`VelocityVerlet`](crate::VelocityVerlet) in closed form, **ω²Δt² + 2γΔt ≤ 4**
 //!   (derived in its docs);
 //! * [`GearPc5`](crate::GearPc5) from the spectral radius of its one-step matrix
-//!   ([`gear_spectral_step`]);
+//!   ([`gear_spectral_step`]), and [`GearPc5Damped`](crate::GearPc5Damped), whose force
+//!   pass sees another velocity, likewise ([`gear_spectral_step_seeing`]);
 //! * any other integrator by running it on the test equation ([`probe_stable_step`]), the
 //!   trait's default.
 //!
@@ -100,25 +101,40 @@ fn log_spectral_radius(m: &Mat6) -> f64 {
     (log_norm - previous) / 2f64.powi(SQUARINGS)
 }
 
+/// The velocity [`GearPc5`](crate::GearPc5)'s force pass sees, as weights on the scaled
+/// derivatives rₖ = Δtᵏ/k!·q⁽ᵏ⁾ at the start of the step: Δt·v_seen = Σₖ wₖ rₖ. This is
+/// the full Taylor prediction v(t + Δt) ≈ Σₖ k rₖ/Δt.
+pub const SEES_PREDICTED_VELOCITY: [f64; 6] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+
+/// The velocity [`GearPc5Damped`](crate::GearPc5Damped)'s force pass sees, as weights on
+/// the scaled derivatives (see [`SEES_PREDICTED_VELOCITY`]): the Euler prediction
+/// v + aΔt = (r₁ + 2r₂)/Δt.
+pub const SEES_EULER_VELOCITY: [f64; 6] = [0.0, 1.0, 2.0, 0.0, 0.0, 0.0];
+
 /// Gear's one-step matrix on the scaled derivatives rₖ = Δtᵏ/k!·q⁽ᵏ⁾ for
-/// ẍ = −ω²x − γẋ, with h = ωΔt and g = γΔt: M = (I + α cᵀ)P, P the Pascal triangle of the
-/// predictor and cᵀ = (−h²/2, −g/2, −1, 0, 0, 0) the corrector's error
-/// Δ = Δt²/2·a(rᵖ) − r₂ᵖ.
-fn gear_matrix(alpha: [f64; 6], h: f64, g: f64) -> Mat6 {
+/// ẍ = −ω²x − γẋ, with h = ωΔt and g = γΔt, the force seeing the predicted position and
+/// the velocity Σₖ wₖ rₖ/Δt (`seen` = w): M = P + α(c_qᵀP − (g/2)wᵀ), P the Pascal
+/// triangle of the predictor, c_qᵀ = (−h²/2, 0, −1, 0, 0, 0) the elastic part and the
+/// predicted acceleration of the corrector's error Δ = Δt²/2·a − r₂ᵖ. With w the
+/// predicted velocity (P's second row) this is (I + αcᵀ)P with cᵀ = (−h²/2, −g/2, −1, 0,
+/// 0, 0).
+fn gear_matrix(alpha: [f64; 6], seen: [f64; 6], h: f64, g: f64) -> Mat6 {
     let mut p = [[0.0; 6]; 6];
     for (i, row) in p.iter_mut().enumerate() {
         for (k, x) in row.iter_mut().enumerate().skip(i) {
             *x = (0..i).fold(1.0, |acc, l| acc * (k - l) as f64 / (l + 1) as f64);
         }
     }
-    let c = [-h * h / 2.0, -g / 2.0, -1.0, 0.0, 0.0, 0.0];
-    let mut corrector = [[0.0; 6]; 6];
-    for i in 0..6 {
-        for j in 0..6 {
-            corrector[i][j] = if i == j { 1.0 } else { 0.0 } + alpha[i] * c[j];
+    let c_q = [-h * h / 2.0, 0.0, -1.0, 0.0, 0.0, 0.0];
+    let c: [f64; 6] =
+        std::array::from_fn(|j| (0..6).map(|i| c_q[i] * p[i][j]).sum::<f64>() - g / 2.0 * seen[j]);
+    let mut m = p;
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x += alpha[i] * c[j];
         }
     }
-    mat_mul(&corrector, &p)
+    m
 }
 
 /// Below this |ln ρ| the spectral estimate cannot tell growth from decay.
@@ -166,6 +182,34 @@ fn largest_stable(guess: f64, stable: impl Fn(f64) -> bool) -> f64 {
 /// assert!((g - 0.163).abs() < 1e-3);
 /// ```
 pub fn gear_spectral_step(alpha: [f64; 6], omega: f64, damping_rate: f64) -> f64 {
+    gear_spectral_step_seeing(alpha, SEES_PREDICTED_VELOCITY, omega, damping_rate)
+}
+
+/// [`gear_spectral_step`] for a Gear corrector whose force pass sees the velocity
+/// Σₖ wₖ rₖ/Δt (`seen` = w, weights on the scaled derivatives at the start of the step)
+/// instead of the predicted one: [`SEES_PREDICTED_VELOCITY`] is [`GearPc5`](crate::GearPc5),
+/// [`SEES_EULER_VELOCITY`] is [`GearPc5Damped`](crate::GearPc5Damped). Any w with
+/// w₁ = 1 is consistent; the velocity error, and with it the method's order with
+/// damping, is set by the first k where wₖ ≠ k. Infinite when ω = γ = 0; NaN for a
+/// negative or non-finite input.
+///
+/// ```
+/// use dem_integrate::GearPc5;
+/// use dem_integrate::stability::{gear_spectral_step_seeing, SEES_EULER_VELOCITY};
+/// // Damping alone: the Euler velocity is stable to γΔt ≈ 1.31, the previous step's
+/// // velocity (w = e₁) to γΔt ≈ 1.37.
+/// let euler = gear_spectral_step_seeing(GearPc5::ALPHA_VELOCITY, SEES_EULER_VELOCITY, 0.0, 1.0);
+/// assert!((euler - 1.3137).abs() < 1e-3);
+/// let lagged = [0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+/// let lag = gear_spectral_step_seeing(GearPc5::ALPHA_VELOCITY, lagged, 0.0, 1.0);
+/// assert!((lag - 1.3716).abs() < 1e-3);
+/// ```
+pub fn gear_spectral_step_seeing(
+    alpha: [f64; 6],
+    seen: [f64; 6],
+    omega: f64,
+    damping_rate: f64,
+) -> f64 {
     if !valid(omega, damping_rate) {
         return f64::NAN;
     }
@@ -173,7 +217,8 @@ pub fn gear_spectral_step(alpha: [f64; 6], omega: f64, damping_rate: f64) -> f64
         return f64::INFINITY;
     }
     let stable = |dt: f64| {
-        log_spectral_radius(&gear_matrix(alpha, omega * dt, damping_rate * dt)) <= LOG_RHO_NOISE
+        log_spectral_radius(&gear_matrix(alpha, seen, omega * dt, damping_rate * dt))
+            <= LOG_RHO_NOISE
     };
     // Gear is stable at small steps unless it has no stable step at all (α₀ = 3/20,
     // undamped): check a step far below every documented limit first.
