@@ -44,6 +44,14 @@
 //! (ẍ = −γẋ) the limits are γΔt ≤ 2 for Verlet, **0.163** for [`GearPc5`] and
 //! **1.314** for [`GearPc5Damped`].
 //!
+//! ```
+//! use dem_integrate::Dof;
+//! use glam::DVec3;
+//!
+//! let dof = Dof::new(DVec3::new(0.0, 1.0, 0.0), DVec3::ZERO);
+//! assert_eq!(dof.q.y, 1.0);
+//! ```
+//!
 //! # Gear with strong damping
 //!
 //! The paper runs Gear at Δt = 10⁻⁶ s with γₙ = 10⁵ 1/s (Section 5.5). Read as
@@ -74,13 +82,14 @@
 //! have no A₀ in the damping term, so this library takes γₙ as the rate; the other
 //! reading cannot be excluded from the text alone.
 //!
-//! ```
-//! use dem_integrate::Dof;
-//! use glam::DVec3;
-//!
-//! let dof = Dof::new(DVec3::new(0.0, 1.0, 0.0), DVec3::ZERO);
-//! assert_eq!(dof.q.y, 1.0);
-//! ```
+//! Measured on a settled pile of 2500 random polygons with the paper's material
+//! (`examples/stability_table.rs`, table in `docs/stability.md`): with
+//! γₙ = 10⁵ 1/s, [`GearPc5`]'s step estimate is 5.1·10⁻⁷ s and the pile fails
+//! at 0.9 of it with eq. 7 (the energy ledger sees energy appear from 0.8 on) and
+//! at 1.1 with eq. 5, so the paper's step, twice the estimate, is out of reach;
+//! [`GearPc5Damped`]'s estimate is 1.7·10⁻⁶ s (eq. 7) to
+//! 2.2·10⁻⁶ s (eq. 5), the pile is stable to 2.25–2.75 times it, and the paper's
+//! Δt = 10⁻⁶ s is inside.
 //!
 //! # When to use
 //!
