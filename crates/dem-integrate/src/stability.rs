@@ -104,11 +104,31 @@ fn log_spectral_radius(m: &Mat6) -> f64 {
 /// The velocity [`GearPc5`](crate::GearPc5)'s force pass sees, as weights on the scaled
 /// derivatives rₖ = Δtᵏ/k!·q⁽ᵏ⁾ at the start of the step: Δt·v_seen = Σₖ wₖ rₖ. This is
 /// the full Taylor prediction v(t + Δt) ≈ Σₖ k rₖ/Δt.
+///
+/// ```
+/// use dem_integrate::GearPc5;
+/// use dem_integrate::stability::{gear_spectral_step, gear_spectral_step_seeing, SEES_PREDICTED_VELOCITY};
+/// let alpha = GearPc5::ALPHA_VELOCITY;
+/// assert_eq!(
+///     gear_spectral_step_seeing(alpha, SEES_PREDICTED_VELOCITY, 1.0, 0.4),
+///     gear_spectral_step(alpha, 1.0, 0.4),
+/// );
+/// ```
 pub const SEES_PREDICTED_VELOCITY: [f64; 6] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
 
 /// The velocity [`GearPc5Damped`](crate::GearPc5Damped)'s force pass sees, as weights on
 /// the scaled derivatives (see [`SEES_PREDICTED_VELOCITY`]): the Euler prediction
 /// v + aΔt = (r₁ + 2r₂)/Δt.
+///
+/// ```
+/// use dem_integrate::{GearPc5, GearPc5Damped, Integrator};
+/// use dem_integrate::stability::{gear_spectral_step_seeing, SEES_EULER_VELOCITY};
+/// let alpha = GearPc5::ALPHA_VELOCITY;
+/// assert_eq!(
+///     gear_spectral_step_seeing(alpha, SEES_EULER_VELOCITY, 1.0, 0.4),
+///     GearPc5Damped.stable_step(1.0, 0.4),
+/// );
+/// ```
 pub const SEES_EULER_VELOCITY: [f64; 6] = [0.0, 1.0, 2.0, 0.0, 0.0, 0.0];
 
 /// Gear's one-step matrix on the scaled derivatives rₖ = Δtᵏ/k!·q⁽ᵏ⁾ for
