@@ -37,8 +37,14 @@
 //!   over the half circle) the z_i faces whose contact stiffens u most, k_n(n·u)² +
 //!   k_t(1 − (n·u)²) each, are summed, a contact with another particle counted twice
 //!   (the partner moves against it: its coupling block) and one with a wall once, as many
-//!   as possible taken to be with particles; A_ii gets the largest sum over u divided by
-//!   m_i on x and y, and (2·z_particles + z_walls)·k_φ/Θ_i on φ. This is exact for two
+//!   as possible taken to be with particles (a wall contact is linearised as one, with
+//!   the wall's pair properties: eq. 6's effective mass and characteristic length against
+//!   a wall); A_ii gets the largest sum over u divided by m_i on x and y, and
+//!   (2·z_particles + z_walls)·k_φ/Θ_i on φ. The damping of a contact with a particle
+//!   scales with the effective mass M_eff, which grows with the partner's mass: its row,
+//!   M_eff·γ·(1/m_i + 1/√(m_i m_j)), is (r + √r)/(1 + r) times that with an equal
+//!   partner (r = m_j/m_i), up to (1 + √2)/2 at r = 3 + 2√2; the damping is raised by the
+//!   worst factor over the masses present in the scene (1 when all are equal). This is exact for two
 //!   equal particles face to face (ω² = 2k_n/m), a chain, a square between two walls
 //!   (2k_n/m) and the hexagonal pack (6(k_n + k_t)/m, the M point of its Brillouin zone).
 //!   A face contact along the longest edge is the stiffest a convex particle can have (a
@@ -270,6 +276,9 @@ pub(crate) fn estimate<C: ContactLaw, B: CohesionModel, I: Integrator>(
     let b = input.bodies;
     // What a particle may touch: the other particles and the walls.
     let partners = (b.len() - 1).saturating_add(input.walls);
+    let (lightest, heaviest) = b.mass.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &m| {
+        (lo.min(m), hi.max(m))
+    });
     let mut rows: Vec<Rows> = (0..b.len())
         .into_par_iter()
         .map(|i| {
@@ -279,6 +288,7 @@ pub(crate) fn estimate<C: ContactLaw, B: CohesionModel, I: Integrator>(
             let count = Anticipated {
                 particles: with_particles,
                 walls: z - with_particles,
+                damping_factor: mass_ratio_factor(lightest / b.mass[i], heaviest / b.mass[i]),
             };
             let (k, c) = anticipated_contacts(law, b, i, count, input.dt);
             let plate = input.plate.map_or(0.0, |p| {
@@ -376,6 +386,31 @@ struct Anticipated {
     particles: usize,
     /// Contacts with walls.
     walls: usize,
+    /// The largest factor by which a partner's mass can raise the damping a contact puts
+    /// on this particle over that of an equal partner (see [`mass_ratio_factor`]).
+    damping_factor: f64,
+}
+
+/// The worst ratio, over partners whose masses are the scene's (ratios `r` = m_j/m_i
+/// from `lo` to `hi`), of the damping row of particle i with one partner,
+/// M_eff·γ·(1/m_i + 1/√(m_i m_j)), to that with an equal partner (γ): f(r) = (r + √r)/(1 + r),
+/// which is 1 at r = 1 and largest, (1 + √2)/2 ≈ 1.207, at r = 3 + 2√2.
+fn mass_ratio_factor(lo: f64, hi: f64) -> f64 {
+    let f = |r: f64| (r + r.sqrt()) / (1.0 + r);
+    let peak = 3.0 + 2.0 * std::f64::consts::SQRT_2;
+    if (lo..=hi).contains(&peak) {
+        f(peak)
+    } else {
+        f(lo).max(f(hi)).max(1.0)
+    }
+}
+
+/// A synthetic contact linearised: stiffness and damping along its normal, its tangent
+/// and in rotation (N/m, N·s/m; N·m/rad, N·m·s/rad).
+#[derive(Clone, Copy, Default)]
+struct Linear {
+    stiffness: [f64; 3],
+    damping: [f64; 3],
 }
 
 /// ω² and γ rows of particle `i`'s translation and rotation from its anticipated face
@@ -391,40 +426,82 @@ fn anticipated_contacts<C: ContactLaw>(
         return ([0.0; 2], [0.0; 2]);
     }
     let shape = &b.shapes[i];
-    let d = b.diameter[i];
-    let depth = SYNTHETIC_DEPTH * d;
-    let Some((mirror, mirror_centre, normal)) = mirror_across_longest_edge(shape, depth) else {
-        return ([0.0; 2], [0.0; 2]);
+    let linear = |wall: bool, n: usize| {
+        if n == 0 {
+            return Linear::default();
+        }
+        let mut l = linearise(law, b, i, wall, dt).unwrap_or_default();
+        if !wall {
+            for c in &mut l.damping {
+                *c *= count.damping_factor;
+            }
+        }
+        l
     };
+    let (with_particle, with_wall) = (linear(false, count.particles), linear(true, count.walls));
+    let normals = face_normals(shape);
+    let part = |l: &Linear, a: usize| [l.stiffness[a], l.stiffness[a + 1]];
+    let damp = |l: &Linear, a: usize| [l.damping[a], l.damping[a + 1]];
+    let k = worst_direction(
+        &normals,
+        part(&with_particle, 0),
+        part(&with_wall, 0),
+        count,
+    );
+    let c = worst_direction(
+        &normals,
+        damp(&with_particle, 0),
+        damp(&with_wall, 0),
+        count,
+    );
+    let (zp, zw) = (count.particles as f64, count.walls as f64);
+    let k_rot = 2.0 * zp * with_particle.stiffness[2] + zw * with_wall.stiffness[2];
+    let c_rot = 2.0 * zp * with_particle.damping[2] + zw * with_wall.damping[2];
+    let (m, inertia) = (b.mass[i], b.inertia[i]);
+    ([k / m, k_rot / inertia], [c / m, c_rot / inertia])
+}
+
+/// The synthetic face contact of particle `i` along its longest edge, with an equal
+/// particle or (with `wall`) with a wall, linearised on `law`.
+fn linearise<C: ContactLaw>(law: &C, b: &Bodies, i: usize, wall: bool, dt: f64) -> Option<Linear> {
+    let shape = &b.shapes[i];
+    let depth = SYNTHETIC_DEPTH * b.diameter[i];
+    let (mirror, mirror_centre, normal) = mirror_across_longest_edge(shape, depth)?;
     let me = b.properties(i);
+    let (properties, pair) = if wall {
+        (
+            law.pair_properties(&me, None),
+            ContactPair::Wall {
+                particle: i as u32,
+                wall: 0,
+            },
+        )
+    } else {
+        (
+            law.pair_properties(&me, Some(&me)),
+            ContactPair::Particles(i as u32, i as u32),
+        )
+    };
     let synthetic = Synthetic {
         law,
         local: shape.vertices(),
         mirror,
         mirror_centre,
-        properties: law.pair_properties(&me, Some(&me)),
-        pair: ContactPair::Particles(i as u32, i as u32),
+        properties,
+        pair,
     };
     let dt1 = if dt.is_finite() && dt > 0.0 { dt } else { 1e-6 };
     let r = b.radius[i].max(f64::MIN_POSITIVE);
-    // The contact's stiffness and damping along its normal, its tangent and in rotation.
+    // Along the contact's normal, its tangent and in rotation (in units of the radius).
     let axes = [normal.extend(0.0), normal.perp().extend(0.0), DVec3::Z / r];
-    let mut stiffness = [0.0; 3];
-    let mut damping = [0.0; 3];
+    let mut l = Linear::default();
     for (a, e) in axes.into_iter().enumerate() {
-        (stiffness[a], damping[a]) = linearised(&synthetic, e, depth, dt1);
+        (l.stiffness[a], l.damping[a]) = linearised(&synthetic, e, depth, dt1);
     }
-    // Rotation in units of the radius: back to N·m/rad.
-    let (k_rot, c_rot) = (stiffness[2] * r * r, damping[2] * r * r);
-    let normals = face_normals(shape);
-    let k = worst_direction(&normals, [stiffness[0], stiffness[1]], count);
-    let c = worst_direction(&normals, [damping[0], damping[1]], count);
-    let weight = (2 * count.particles + count.walls) as f64;
-    let (m, inertia) = (b.mass[i], b.inertia[i]);
-    (
-        [k / m, weight * k_rot / inertia],
-        [c / m, weight * c_rot / inertia],
-    )
+    // Rotation back to N·m/rad.
+    l.stiffness[2] *= r * r;
+    l.damping[2] *= r * r;
+    Some(l)
 }
 
 /// Stiffness and damping of the synthetic contact for a motion along `e` (a unit
@@ -467,26 +544,33 @@ fn face_normals(shape: &ConvexPolygon) -> Vec<DVec2> {
 const DIRECTIONS: usize = 64;
 
 /// The largest stiffness in any direction u of `count` face contacts, each with normal
-/// and tangential parts `[normal, tangential]`, placed on the faces with outward `normals`
+/// and tangential parts `[normal, tangential]` (`particle` for a contact with another
+/// particle, `wall` for one with a wall), placed on the faces with outward `normals`
 /// where they stiffen u most; a contact with a particle counts twice (its partner moves
-/// against it: the coupling block), one with a wall once. Exact for two equal particles
-/// face to face, a chain, a square between walls and the hexagonal pack.
-fn worst_direction(normals: &[DVec2], parts: [f64; 2], count: Anticipated) -> f64 {
-    let [kn, kt] = parts;
+/// against it: the coupling block), one with a wall once. Particle and wall contacts
+/// pick their faces independently, which can only overcount. Exact for two equal
+/// particles face to face, a chain, a square between walls and the hexagonal pack.
+fn worst_direction(
+    normals: &[DVec2],
+    particle: [f64; 2],
+    wall: [f64; 2],
+    count: Anticipated,
+) -> f64 {
     let mut along = Vec::with_capacity(normals.len());
     let sampled = (0..DIRECTIONS)
         .map(|k| DVec2::from_angle(std::f64::consts::PI * k as f64 / DIRECTIONS as f64));
     let mut worst = 0.0f64;
-    for u in normals.iter().copied().chain(sampled) {
+    let mut top = |u: DVec2, [kn, kt]: [f64; 2], n: usize| {
         along.clear();
-        along.extend(normals.iter().map(|n| {
-            let c2 = n.dot(u).powi(2);
+        along.extend(normals.iter().map(|f| {
+            let c2 = f.dot(u).powi(2);
             kn * c2 + kt * (1.0 - c2)
         }));
         along.sort_by(|a, b| b.total_cmp(a));
-        let p = count.particles.min(along.len());
-        let w = count.walls.min(along.len() - p);
-        let total = 2.0 * along[..p].iter().sum::<f64>() + along[p..p + w].iter().sum::<f64>();
+        along[..n.min(along.len())].iter().sum::<f64>()
+    };
+    for u in normals.iter().copied().chain(sampled) {
+        let total = 2.0 * top(u, particle, count.particles) + top(u, wall, count.walls);
         worst = worst.max(total);
     }
     worst
