@@ -62,6 +62,9 @@ struct Options {
     speed: f64,
     strain: f64,
     seed: u64,
+    /// Gear's predictor–corrector with the Euler velocity in the force pass instead of
+    /// velocity Verlet.
+    gear: bool,
     out: PathBuf,
 }
 
@@ -73,6 +76,7 @@ fn options() -> Result<Options, String> {
         speed: 0.1,
         strain: 0.04,
         seed: 2024,
+        gear: false,
         out: PathBuf::from("out/biaxial"),
     };
     let mut args = Args::new();
@@ -84,12 +88,13 @@ fn options() -> Result<Options, String> {
             "--speed" => o.speed = args.positive(&flag)?,
             "--strain" => o.strain = args.positive(&flag)?,
             "--seed" => o.seed = args.parse(&flag)?,
+            "--gear" => o.gear = true,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
             other => {
                 return Err(cli::unknown(
                     other,
                     "usage: biaxial [--width W] [--height H] [--spacing S] [--speed V] [--strain E] \
-                     [--seed N] [--out DIR]",
+                     [--seed N] [--gear] [--out DIR]",
                 ));
             }
         }
@@ -106,7 +111,7 @@ const LEFT: usize = 2;
 const RIGHT: usize = 3;
 
 type Law = Composite<TillemansHerrmann, ViscousCoulomb>;
-type Sim = Simulation<Law, NoCohesion, VelocityVerlet>;
+type Sim<I> = Simulation<Law, NoCohesion, I>;
 
 /// One row of the load–displacement record.
 #[derive(Clone, Copy)]
@@ -147,6 +152,15 @@ fn servo(pressure_over: [usize; 2], gain: f64, integral_time: f64) -> WallMotion
 }
 
 fn run(o: &Options) -> Result<(), DemError> {
+    if o.gear {
+        simulate(o, GearPc5Damped::default())
+    } else {
+        simulate(o, VelocityVerlet)
+    }
+}
+
+/// The test with `integrator`.
+fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
     let started = Instant::now();
     let size = DVec2::new(o.width, o.height);
@@ -194,7 +208,7 @@ fn run(o: &Options) -> Result<(), DemError> {
             half_plane(DVec2::new(o.width, 0.0), -DVec2::X)?,
             servo([BOTTOM, TOP], side_gain, f64::INFINITY),
         )
-        .integrator(VelocityVerlet)
+        .integrator(integrator)
         .dt(DT)
         .build()?;
     println!(
@@ -407,8 +421,8 @@ fn run(o: &Options) -> Result<(), DemError> {
 }
 
 /// Draws the specimen with the centre-line particles dark.
-fn draw(
-    sim: &Sim,
+fn draw<I: Integrator>(
+    sim: &Sim<I>,
     size: DVec2,
     marked: &[bool],
     path: &std::path::Path,
@@ -424,7 +438,12 @@ fn draw(
 
 /// The particles in their current places, particle `i` filled with `colours[i]`, in a
 /// view of the specimen box of `size` (wider pictures for wide specimens).
-fn coloured_particles(sim: &Sim, size: DVec2, colours: &[impl AsRef<str>], title: &str) -> String {
+fn coloured_particles<I: Integrator>(
+    sim: &Sim<I>,
+    size: DVec2,
+    colours: &[impl AsRef<str>],
+    title: &str,
+) -> String {
     let polys: Vec<(Vec<DVec2>, &str)> = (0..sim.particle_count())
         .map(|i| {
             (
@@ -455,8 +474,8 @@ fn percentile_98(mut values: Vec<f64>) -> f64 {
 /// Colours each particle by the part of its displacement since the start of the
 /// compression that the homogeneous deformation of the platens does not explain: the shear
 /// bands stand out as the bands where the particles slip past each other.
-fn draw_nonaffine(
-    sim: &Sim,
+fn draw_nonaffine<I: Integrator>(
+    sim: &Sim<I>,
     size: DVec2,
     start: &[DVec2],
     corner0: DVec2,
@@ -502,7 +521,11 @@ const RVE_SIZES: [f64; 5] = [3.0, 5.0, 7.0, 13.0, 39.0];
 
 /// The specimen's outline for homogenization: the box between the four platens, its lower
 /// left corner at (`x_left`, `y_bottom`).
-fn plates_outline(sim: &Sim, x_left: f64, y_bottom: f64) -> Result<SpecimenOutline, DemError> {
+fn plates_outline<I: Integrator>(
+    sim: &Sim<I>,
+    x_left: f64,
+    y_bottom: f64,
+) -> Result<SpecimenOutline, DemError> {
     let size = DVec2::new(
         sim.wall_separation(LEFT, RIGHT),
         sim.wall_separation(BOTTOM, TOP),
@@ -520,7 +543,12 @@ struct RveStudy {
 impl RveStudy {
     /// RVE sets from the state at the start of the compression: base particles within half
     /// a spacing of the vertical centre line whose RVE circle fits in the specimen.
-    fn new(sim: &Sim, spacing: f64, x_left: f64, y_bottom: f64) -> Result<Self, DemError> {
+    fn new<I: Integrator>(
+        sim: &Sim<I>,
+        spacing: f64,
+        x_left: f64,
+        y_bottom: f64,
+    ) -> Result<Self, DemError> {
         let start = snapshot(sim, None);
         let outline = plates_outline(sim, x_left, y_bottom)?;
         let d_mean = start.mean_diameter();
@@ -539,7 +567,7 @@ impl RveStudy {
     /// For every base particle of every size: its height and σ_yy/σ̄ (σ̄ the platens'
     /// average stress), one row per base particle and size: [size, x, y, σ_yy/σ̄ of the
     /// Love–Weber average, σ_yy/σ̄ of eq. 21, members].
-    fn evaluate(&self, sim: &Sim, axial: f64) -> Result<Vec<[f64; 6]>, DemError> {
+    fn evaluate<I: Integrator>(&self, sim: &Sim<I>, axial: f64) -> Result<Vec<[f64; 6]>, DemError> {
         let now = snapshot(sim, Some(&self.start));
         let mut rows = Vec::new();
         for (set, n) in self.sets.iter().zip(RVE_SIZES) {
@@ -629,7 +657,12 @@ struct StrainMap {
 }
 
 impl StrainMap {
-    fn new(sim: &Sim, spacing: f64, x_left: f64, y_bottom: f64) -> Result<Self, DemError> {
+    fn new<I: Integrator>(
+        sim: &Sim<I>,
+        spacing: f64,
+        x_left: f64,
+        y_bottom: f64,
+    ) -> Result<Self, DemError> {
         let start = snapshot(sim, None);
         let outline = plates_outline(sim, x_left, y_bottom)?;
         let set = RveSet::new(
@@ -643,9 +676,9 @@ impl StrainMap {
     /// The particles coloured by ⟨ε₁₁⟩ of the RVE around them (blue: shortening, white:
     /// none, red: extension, scaled by the 98th percentile of |ε₁₁|); particles that are
     /// not base particles (too near the boundary) light grey.
-    fn draw(
+    fn draw<I: Integrator>(
         &self,
-        sim: &Sim,
+        sim: &Sim<I>,
         size: DVec2,
         path: &std::path::Path,
         axial_strain: f64,

@@ -140,7 +140,7 @@ pub mod prelude {
     };
     pub use crate::geom::glam::{DVec2, DVec3};
     pub use crate::geom::{ConvexPolygon, Pose, Wall};
-    pub use crate::integrate::{GearPc5, Integrator, VelocityVerlet};
+    pub use crate::integrate::{GearPc5, GearPc5Damped, Integrator, VelocityVerlet};
     pub use crate::{
         BackgroundPlate, DemError, Domain, EnergyLedger, Every, Flow, Motion, Observer, Particle,
         PlatePressure, RunGuard, Servo, ServoTarget, Simulation, SimulationView, StepEstimate,
