@@ -525,3 +525,105 @@ proptest! {
         }
     }
 }
+
+/// A random Voronoi pack (~100 cells of 1 cm on 10 × 10 cm) between four servo plates
+/// holding `px` on the side plates and `py` on the top and bottom, settled; returns the
+/// Love–Weber stress of the largest RVE around the centre particle and the plates'
+/// pressures (the boundary average: the stress of a static body is the average of its
+/// boundary tractions, σ_xx = −p_x, σ_yy = −p_y, no shear on frictionless plates).
+fn pressed_pack_stress(seed: u64, px: f64, py: f64) -> (dem_core::geom::glam::DMat2, [f64; 2]) {
+    use dem_core::homog::{RveOptions, RveSet, SpecimenOutline};
+    let size = 0.1;
+    let outline = Outline::rectangle(DVec2::ZERO, DVec2::splat(size)).unwrap();
+    let specimen = RandomLattice::new(0.01, 1.0, seed)
+        .unwrap()
+        .build(&outline)
+        .unwrap();
+    let servo = |pressure: f64, over: [usize; 2]| {
+        WallMotion::Servo(Servo {
+            target: ServoTarget::Pressure {
+                pressure,
+                between: over,
+                thickness: 1.0,
+            },
+            gain: 5e-6,
+            max_speed: 0.1,
+            integral_time: f64::INFINITY,
+        })
+    };
+    let w = |p: DVec2, n: DVec2| Wall::half_plane(p, n).unwrap();
+    let mut sim = Simulation::builder(Composite::new(
+        TillemansHerrmann::new(1e8, 2e4).unwrap(),
+        Frictionless,
+    ))
+    .particles(
+        specimen
+            .cells()
+            .iter()
+            .map(|c| Particle::new(c.polygon.clone(), c.pose(), 2500.0)),
+    )
+    .moving_wall(w(DVec2::ZERO, DVec2::Y), servo(py, [2, 3]))
+    .moving_wall(w(DVec2::new(0.0, size), -DVec2::Y), servo(py, [2, 3]))
+    .moving_wall(w(DVec2::ZERO, DVec2::X), servo(px, [0, 1]))
+    .moving_wall(w(DVec2::new(size, 0.0), -DVec2::X), servo(px, [0, 1]))
+    .integrator(VelocityVerlet)
+    .dt(2e-6)
+    .build()
+    .unwrap();
+    sim.run(4000, &mut ()).unwrap();
+    let pressures = [
+        0.5 * (sim.wall_pressure(2, [0, 1], 1.0) + sim.wall_pressure(3, [0, 1], 1.0)),
+        0.5 * (sim.wall_pressure(0, [2, 3], 1.0) + sim.wall_pressure(1, [2, 3], 1.0)),
+    ];
+    let now = dem_core::snapshot(&sim, None);
+    let low = DVec2::new(sim.wall_displacement(2).x, sim.wall_displacement(0).y);
+    let high = DVec2::new(
+        size + sim.wall_displacement(3).x,
+        size + sim.wall_displacement(1).y,
+    );
+    let outline = SpecimenOutline::rectangle(low, high).unwrap();
+    let mut rves = RveSet::new(&now, &outline, RveOptions::new(7.0).unwrap()).unwrap();
+    let centre = 0.5 * (low + high);
+    let nearest = (0..sim.particle_count())
+        .min_by(|&a, &b| {
+            (sim.position(a) - centre)
+                .length()
+                .total_cmp(&(sim.position(b) - centre).length())
+        })
+        .unwrap();
+    rves.retain_bases(|i, _| i == nearest);
+    let field = rves.evaluate(&now).unwrap();
+    let a = field.records[0].averages.as_ref().unwrap();
+    (a.contact_stress, pressures)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4))]
+
+    /// The homogenized (Love–Weber) stress of a random pack at rest under unequal plate
+    /// pressures is the boundary average.
+    #[test]
+    fn homogenized_stress_of_a_static_pack_is_the_boundary_average(
+        seed in any::<u64>(),
+        // Up to 5:3 apart: a frictionless pack at larger deviatoric loads keeps creeping
+        // (at 3:1 the plates were still 17 % off their targets after 4000 steps), and
+        // the property is about a static pack.
+        px in 1.5e5..2.5e5f64,
+        py in 1.5e5..2.5e5f64,
+    ) {
+        let (t, [ppx, ppy]) = pressed_pack_stress(seed, px, py);
+        eprintln!("seed {seed}: ⟨T⟩_c = {t:?}, plates {ppx:.4e}, {ppy:.4e} (targets {px:.4e}, {py:.4e})");
+        // The plates hold their targets to within a few per cent (the servos are still
+        // settling under unequal pressures); the comparison is with what they carry.
+        prop_assert!((ppx - px).abs() < 0.05 * px && (ppy - py).abs() < 0.05 * py);
+        // The RVE (a circle of 7 mean diameters, ~40 particles) samples a random pack:
+        // its Love–Weber average fluctuates about the boundary average. Measured over 25
+        // seeds: normal components within 3.7 % and shear within 2.4 % of the larger
+        // pressure; 6 % and 5 % leave room and still tell p_x from p_y when they differ
+        // by more than that.
+        let scale = ppx.max(ppy);
+        prop_assert!((t.x_axis.x + ppx).abs() < 0.06 * scale, "σ_xx {} against −{ppx}", t.x_axis.x);
+        prop_assert!((t.y_axis.y + ppy).abs() < 0.06 * scale, "σ_yy {} against −{ppy}", t.y_axis.y);
+        prop_assert!(t.x_axis.y.abs() < 0.05 * scale && t.y_axis.x.abs() < 0.05 * scale, "shear {t:?}");
+    }
+}
