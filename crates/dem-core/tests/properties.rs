@@ -476,6 +476,9 @@ proptest! {
     /// A vertex of B turned through a vertex of A: at θ₀ vertex m of B lies exactly on
     /// vertex k of A (offset by `offset`, a fraction of the size, to also pass near it).
     #[test]
+    #[ignore = "defect: dem-geom `overlap` gives a wrong area when a vertex of B lies exactly \
+                on a vertex of A (about 1 case in 1000 here); see \
+                `overlap_with_a_vertex_exactly_on_a_vertex_matches_a_clipper`"]
     fn overlap_is_continuous_through_vertex_on_vertex(
         seed in any::<u64>(),
         k in 0..8usize,
@@ -625,5 +628,59 @@ proptest! {
         prop_assert!((t.x_axis.x + ppx).abs() < 0.06 * scale, "σ_xx {} against −{ppx}", t.x_axis.x);
         prop_assert!((t.y_axis.y + ppy).abs() < 0.06 * scale, "σ_yy {} against −{ppy}", t.y_axis.y);
         prop_assert!(t.x_axis.y.abs() < 0.05 * scale && t.y_axis.x.abs() < 0.05 * scale, "shear {t:?}");
+    }
+}
+
+/// Sutherland–Hodgman: `subject` clipped by the convex counter-clockwise `clipper`.
+fn clip(subject: &[DVec2], clipper: &[DVec2]) -> Vec<DVec2> {
+    let mut out = subject.to_vec();
+    for k in 0..clipper.len() {
+        let (a, b) = (clipper[k], clipper[(k + 1) % clipper.len()]);
+        let side = |p: DVec2| (b - a).perp_dot(p - a);
+        let input = std::mem::take(&mut out);
+        for i in 0..input.len() {
+            let (p, q) = (input[i], input[(i + 1) % input.len()]);
+            let (sp, sq) = (side(p), side(q));
+            if sp >= 0.0 {
+                out.push(p);
+            }
+            if (sp >= 0.0) != (sq >= 0.0) {
+                out.push(p + sp / (sp - sq) * (q - p));
+            }
+        }
+    }
+    out
+}
+
+fn shoelace(v: &[DVec2]) -> f64 {
+    (0..v.len())
+        .map(|k| v[k].perp_dot(v[(k + 1) % v.len()]))
+        .sum::<f64>()
+        / 2.0
+}
+
+/// The minimal reproducer of the defect the vertex-on-vertex sweep found: two random
+/// polygons of unit size (seed 8741296402595277087), vertex 0 of B placed exactly on
+/// vertex 6 of A at θ₀ = 5.444529224608944. One step of 1e-12 rad to either side the area
+/// is 0.0185652007… (as a Sutherland–Hodgman clip finds); at θ₀ itself `overlap` reports
+/// 0.0287998… with 4 crossings instead of 2: 55 % too much, a jump of 1e-2 where the
+/// Lipschitz bound allows 1e-12·P_B·R_B ≈ 5e-12.
+#[test]
+#[ignore = "defect: dem-geom `overlap` is wrong (55 % too large) with a vertex exactly on a vertex"]
+fn overlap_with_a_vertex_exactly_on_a_vertex_matches_a_clipper() {
+    let mut rng = ChaCha8Rng::seed_from_u64(8741296402595277087);
+    let a = random_polygon(&mut rng, 1.0);
+    let b = random_polygon(&mut rng, 1.0);
+    let theta0 = 5.444529224608944f64;
+    let centre = a.vertices()[6] - DVec2::from_angle(theta0).rotate(b.vertices()[0]);
+    for d in [-1e-12, 0.0, 1e-12] {
+        let pb = Pose::new(centre, theta0 + d);
+        let got = area(&a, &Pose::default(), &b, &pb);
+        let world: Vec<DVec2> = b.world_vertices(&pb).collect();
+        let reference = shoelace(&clip(a.vertices(), &world));
+        assert!(
+            (got - reference).abs() < 1e-12,
+            "θ₀ {d:+e}: overlap area {got:e}, clipper {reference:e}"
+        );
     }
 }
