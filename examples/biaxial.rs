@@ -153,7 +153,7 @@ fn servo(pressure_over: [usize; 2], gain: f64, integral_time: f64) -> WallMotion
 
 fn run(o: &Options) -> Result<(), DemError> {
     if o.gear {
-        simulate(o, GearPc5Damped::default())
+        simulate(o, GearPc5Damped)
     } else {
         simulate(o, VelocityVerlet)
     }

@@ -350,11 +350,14 @@ fn simulate(
 /// Colours of the curves of one sweep.
 const COLOURS: [&str; 4] = ["#2471a3", "#c0392b", "#229954", "#7d3c98"];
 
+/// One sweep of the study: the file name, the symbol, the (ε₀, ε_m) pairs.
+type Sweep = (&'static str, &'static str, Vec<(f64, f64)>);
+
 /// The parameter study: ε₀ and ε_m each varied alone around the paper's values.
 fn study(o: &Options) -> Result<(), DemError> {
     let paper = DamageBeamParameters::glued_nuts();
     let (e0, em) = (paper.damage_strain(), paper.failure_strain());
-    let sweeps: [(&str, &str, Vec<(f64, f64)>); 2] = [
+    let sweeps: [Sweep; 2] = [
         (
             "damage_strain",
             "ε₀",

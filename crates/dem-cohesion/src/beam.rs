@@ -313,8 +313,12 @@ pub struct BeamDeformation {
     pub length: f64,
 }
 
-/// The rest state and stiffness of one beam (private to the crate).
+/// The rest state and stiffness of one beam (private to the crate). Read through serde
+/// (a saved bond), it is checked: a finite chord whose length is the stored L₀ > 0,
+/// finite angles, positive height and axial stiffness, finite bending stiffnesses and
+/// Φ ≥ 0 (a beam of length 0 would give NaN forces).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "BeamData", into = "BeamData")]
 pub(crate) struct Beam {
     /// d₀ = x_j − x_i at bonding.
     pub chord: DVec2,
@@ -330,6 +334,69 @@ pub(crate) struct Beam {
     pub bending: [f64; 2],
     /// Φ = 12EI/(G A_Q L₀²).
     pub shear_parameter: f64,
+}
+
+/// The serialized form of [`Beam`], checked on the way in.
+#[derive(Serialize, Deserialize)]
+struct BeamData {
+    chord: DVec2,
+    length: f64,
+    angles: [f64; 2],
+    height: f64,
+    axial: f64,
+    bending: [f64; 2],
+    shear_parameter: f64,
+}
+
+impl From<Beam> for BeamData {
+    fn from(b: Beam) -> Self {
+        Self {
+            chord: b.chord,
+            length: b.length,
+            angles: b.angles,
+            height: b.height,
+            axial: b.axial,
+            bending: b.bending,
+            shear_parameter: b.shear_parameter,
+        }
+    }
+}
+
+impl TryFrom<BeamData> for Beam {
+    type Error = CohesionError;
+    fn try_from(d: BeamData) -> Result<Self, CohesionError> {
+        const OWNER: &str = "beam";
+        InvalidValue::positive(OWNER, "beam length", d.length)?;
+        InvalidValue::finite_vector(OWNER, "chord", d.chord)?;
+        let chord = d.chord.length();
+        if (chord - d.length).abs() > 1e-9 * d.length {
+            return Err(InvalidValue::new(
+                OWNER,
+                "chord length",
+                chord,
+                "must equal the beam length",
+            )
+            .into());
+        }
+        for a in d.angles {
+            InvalidValue::finite(OWNER, "angles", a)?;
+        }
+        InvalidValue::positive(OWNER, "height", d.height)?;
+        InvalidValue::positive(OWNER, "axial stiffness", d.axial)?;
+        for k in d.bending {
+            InvalidValue::finite(OWNER, "bending stiffness", k)?;
+        }
+        InvalidValue::non_negative(OWNER, "shear parameter", d.shear_parameter)?;
+        Ok(Self {
+            chord: d.chord,
+            length: d.length,
+            angles: d.angles,
+            height: d.height,
+            axial: d.axial,
+            bending: d.bending,
+            shear_parameter: d.shear_parameter,
+        })
+    }
 }
 
 impl Beam {

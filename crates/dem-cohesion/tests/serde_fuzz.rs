@@ -173,8 +173,6 @@ proptest! {
     }
 
     #[test]
-    #[ignore = "defect: a BrittleBeamBond read from JSON is not checked (e.g. a beam length \
-                of 0 or −1 is accepted and gives NaN forces); see the reproducer below"]
     fn brittle_beam_bond_reader(case in fuzz::case()) {
         let m = brittle_model();
         let b = fuzz::samples(&[m.bond(&geometry()).unwrap()]);
@@ -182,8 +180,6 @@ proptest! {
     }
 
     #[test]
-    #[ignore = "defect: a DamageBeamBond read from JSON is not checked (e.g. a beam length \
-                of 0 or −1 is accepted and gives NaN forces); see the reproducer below"]
     fn damage_beam_bond_reader(case in fuzz::case()) {
         let m = damage_model();
         let d = fuzz::samples(&[damaged_bond(&m)]);
@@ -239,10 +235,9 @@ fn with_beam_length<T: serde::Serialize + serde::de::DeserializeOwned>(
     serde_json::from_value(v)
 }
 
-/// Minimal reproducer: a beam length of 0 or −1 in a checkpointed bond is read without
-/// complaint and the model then returns NaN forces (a silent wrong answer).
+/// A beam length of 0 or −1 in a saved bond is refused or harmless (it used to be read
+/// without complaint and give NaN forces).
 #[test]
-#[ignore = "defect: beam bonds read from JSON are not validated (zero or negative length gives NaN)"]
 fn beam_bonds_with_a_bad_length_are_refused() {
     let brittle = brittle_model();
     let damage = damage_model();

@@ -1167,7 +1167,9 @@ fn any_edge_fails(
 /// The overlap assuming the boundary of the cache; `None` if that assumption fails.
 fn same_boundary(a: &[DVec2], b: &[DVec2], offset: DVec2, cache: &OverlapCache) -> Option<Overlap> {
     let k = cache.len as usize;
-    if k < 3 {
+    // A cache read from outside (serde) may hold anything: any length or edge index that
+    // the polygons cannot have means "nothing known", never an out-of-range access.
+    if !(3..=CACHE_LINES).contains(&k) {
         return None;
     }
     let (n, m) = (a.len(), b.len());
@@ -1177,7 +1179,12 @@ fn same_boundary(a: &[DVec2], b: &[DVec2], offset: DVec2, cache: &OverlapCache) 
     for i in 0..k {
         let code = cache.lines[i];
         let idx = (code & 0x7f) as usize;
-        let (poly, off, len) = if code & 0x80 == 0 {
+        let on_a = code & 0x80 == 0;
+        // idx < n, m ≤ MAX_VERTICES = 32: the masks' shifts stay within 32 bits.
+        if idx >= if on_a { n } else { m } {
+            return None;
+        }
+        let (poly, off, len) = if on_a {
             mask_a |= 1 << idx;
             origins[i] = EdgeOrigin::A(idx as u16);
             (a, DVec2::ZERO, n)
@@ -1186,9 +1193,6 @@ fn same_boundary(a: &[DVec2], b: &[DVec2], offset: DVec2, cache: &OverlapCache) 
             origins[i] = EdgeOrigin::B(idx as u16);
             (b, offset, m)
         };
-        if idx >= len {
-            return None;
-        }
         let p = poly[idx];
         lines[i] = Line {
             p: p + off,

@@ -209,17 +209,14 @@ proptest! {
     }
 
     #[test]
-    #[ignore = "defect: a deserialised OverlapCache with len > 8 or an edge index ≥ 32 \
-                panics in overlap_relative_cached (index out of bounds / shift overflow)"]
     fn overlap_cache_reader(case in fuzz::case()) {
         fuzz::fuzz::<OverlapCache>(&cache_samples(), &case, usable_cache)?;
     }
 }
 
-/// The minimal reproducer of the defect above: a cache read from JSON whose length is
-/// beyond its 8 lines.
+/// A cache read from JSON whose length is beyond its 8 lines is harmless (it used to index
+/// past its lines).
 #[test]
-#[ignore = "defect: OverlapCache deserialises any `len`, and same_boundary indexes lines[..len]"]
 fn overlap_cache_with_a_long_length_is_refused_or_harmless() {
     let json = r#"{"lines":[0,1,2,3,128,129,130,131],"len":9}"#;
     if let Ok(cache) = serde_json::from_str::<OverlapCache>(json) {
@@ -227,9 +224,9 @@ fn overlap_cache_with_a_long_length_is_refused_or_harmless() {
     }
 }
 
-/// The second form: an edge index of 40 (bit 7 clear: polygon A), `1 << 40` on a u32.
+/// An edge index of 40 (bit 7 clear: polygon A) is harmless (it used to shift a u32 by
+/// 40).
 #[test]
-#[ignore = "defect: OverlapCache deserialises edge codes ≥ 32, and same_boundary shifts a u32 by them"]
 fn overlap_cache_with_a_large_edge_index_is_refused_or_harmless() {
     let json = r#"{"lines":[40,1,2,3,0,0,0,0],"len":4}"#;
     if let Ok(cache) = serde_json::from_str::<OverlapCache>(json) {
