@@ -187,9 +187,6 @@ proptest! {
     }
 
     #[test]
-    #[ignore = "defect: an InterfaceBond read from JSON is not checked (its derived constants, \
-                e.g. tan_gamma = 1e300, are taken as they are and give infinite forces); \
-                see the reproducer below"]
     fn interface_bond_reader(case in fuzz::case()) {
         let m = interface_model();
         let s = fuzz::samples(&[softened_interface(&m)]);
@@ -255,7 +252,6 @@ fn beam_bonds_with_a_bad_length_are_refused() {
 /// parameters (here the tangent of the cutoff angle) is read without complaint and gives
 /// non-finite forces.
 #[test]
-#[ignore = "defect: InterfaceBond is read without checking its constants against its parameters"]
 fn interface_bond_with_bad_constants_is_refused() {
     let m = interface_model();
     let mut v = serde_json::to_value(softened_interface(&m)).unwrap();

@@ -241,7 +241,14 @@ impl SofteningInterface {
 /// let bond = InterfaceBond::new(&g, &InterfaceParameters::concrete_matrix(), 3).unwrap();
 /// assert_eq!((bond.points(), bond.height(), bond.area()), (3, 1.0, 1.0));
 /// ```
+///
+/// Read through serde (a saved bond), its derived constants are computed again from its
+/// parameters rather than read, and the rest is checked: 3 to 8 points, a positive edge
+/// length and thickness, finite frames with unit normal and tangent, half edges of the
+/// edge's length, midpoints within 10⁸ edge lengths of the centres, finite point states
+/// with a softening in [0, 1].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "InterfaceBondData", into = "InterfaceBondData")]
 pub struct InterfaceBond {
     constants: Constants,
     parameters: InterfaceParameters,
@@ -258,6 +265,116 @@ pub struct InterfaceBond {
     state: [PointState; MAX_INTERFACE_POINTS],
     dissipated: f64,
     broken: bool,
+}
+
+/// The serialized form of [`InterfaceBond`]: everything but the constants derived from
+/// the parameters.
+#[derive(Serialize, Deserialize)]
+struct InterfaceBondData {
+    parameters: InterfaceParameters,
+    mid: [DVec2; 2],
+    half: [DVec2; 2],
+    normal: DVec2,
+    tangent: DVec2,
+    height: f64,
+    thickness: f64,
+    points: usize,
+    state: [PointState; MAX_INTERFACE_POINTS],
+    dissipated: f64,
+    broken: bool,
+}
+
+impl From<InterfaceBond> for InterfaceBondData {
+    fn from(b: InterfaceBond) -> Self {
+        Self {
+            parameters: b.parameters,
+            mid: b.mid,
+            half: b.half,
+            normal: b.normal,
+            tangent: b.tangent,
+            height: b.height,
+            thickness: b.thickness,
+            points: b.points,
+            state: b.state,
+            dissipated: b.dissipated,
+            broken: b.broken,
+        }
+    }
+}
+
+impl TryFrom<InterfaceBondData> for InterfaceBond {
+    type Error = CohesionError;
+    fn try_from(d: InterfaceBondData) -> Result<Self, CohesionError> {
+        const M: &str = SofteningInterface::NAME;
+        if !(3..=MAX_INTERFACE_POINTS).contains(&d.points) {
+            return Err(InvalidValue::new(M, "points", d.points as f64, "must be 3 to 8").into());
+        }
+        InvalidValue::positive(M, "edge length", d.height)?;
+        InvalidValue::positive(M, "thickness", d.thickness)?;
+        for v in d.mid.iter().chain(&d.half) {
+            InvalidValue::finite_vector(M, "edge frame", *v)?;
+        }
+        // The half edge is h/2 long in both frames; the edge's midpoint lies within 10⁸
+        // edge lengths of each centre (any cell a mesh makes: farther, the kinematics
+        // overflow).
+        for (half, mid) in d.half.iter().zip(&d.mid) {
+            let h = 2.0 * half.length();
+            if (h - d.height).abs() > 1e-9 * d.height {
+                return Err(InvalidValue::new(M, "half edge", h, "must be the edge length").into());
+            }
+            if mid.length() > 1e8 * d.height {
+                return Err(InvalidValue::new(
+                    M,
+                    "edge midpoint",
+                    mid.length(),
+                    "must lie within 1e8 edge lengths of the centre",
+                )
+                .into());
+            }
+        }
+        for (name, v) in [("normal", d.normal), ("tangent", d.tangent)] {
+            let length = v.length();
+            if !((length - 1.0).abs() <= 1e-9) {
+                return Err(InvalidValue::new(M, name, length, "must be a unit vector").into());
+            }
+        }
+        // Plastic jumps within 10⁸ edge lengths, stresses within 10⁸ strengths: far beyond
+        // any state the return map reaches, short of overflowing the kinematics.
+        let spec = d.parameters.spec();
+        let strength = spec.tensile_strength.max(spec.shear_strength);
+        for p in &d.state {
+            for (x, bound) in p
+                .plastic
+                .iter()
+                .map(|u| (*u, 1e8 * d.height))
+                .chain(p.stress.iter().map(|t| (*t, 1e8 * strength)))
+            {
+                InvalidValue::require(M, "point state", x, x.abs() <= bound, "out of range")?;
+            }
+            InvalidValue::require(
+                M,
+                "softening",
+                p.softening,
+                (0.0..=1.0).contains(&p.softening),
+                "must be in [0, 1]",
+            )?;
+        }
+        InvalidValue::non_negative(M, "dissipated", d.dissipated)?;
+        Ok(Self {
+            constants: Constants::new(&d.parameters.spec()),
+            parameters: d.parameters,
+            mid: d.mid,
+            half: d.half,
+            normal: d.normal,
+            tangent: d.tangent,
+            height: d.height,
+            thickness: d.thickness,
+            points: d.points,
+            state: d.state,
+            dissipated: d.dissipated,
+            broken: d.broken,
+        })
+    }
 }
 
 impl InterfaceBond {
