@@ -86,7 +86,7 @@ fn run(opts: &Options) -> Result<(), DemError> {
         CoulombSpring::new(5e6, 0.5)?,
     );
     let half = 0.5 * width;
-    let dt = 1e-5;
+    let dt = 5e-6;
     let mut sim = Simulation::builder(law)
         .particles(particles)
         .wall(Wall::half_plane(DVec2::ZERO, DVec2::Y)?)

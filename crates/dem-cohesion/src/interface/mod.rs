@@ -334,7 +334,7 @@ impl TryFrom<InterfaceBondData> for InterfaceBond {
         }
         for (name, v) in [("normal", d.normal), ("tangent", d.tangent)] {
             let length = v.length();
-            if !((length - 1.0).abs() <= 1e-9) {
+            if (length - 1.0).abs() > 1e-9 || length.is_nan() {
                 return Err(InvalidValue::new(M, name, length, "must be a unit vector").into());
             }
         }
