@@ -235,7 +235,9 @@ impl BondKinematics {
 /// assert_eq!(model.bond_force(&mut bond, &at(1.1)).status, BondStatus::Damaged);
 /// assert_eq!(model.bond_force(&mut bond, &at(1.3)).status, BondStatus::Broken);
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum BondStatus {
     /// Elastic, undamaged.
     #[default]
@@ -253,7 +255,7 @@ pub enum BondStatus {
 /// let r = BondResponse { force_on_j: DVec2::new(1.0, 2.0), torque: [3.0, 4.0], ..Default::default() };
 /// assert_eq!(r.generalized_forces(), [-1.0, -2.0, 3.0, 1.0, 2.0, 4.0]);
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BondResponse {
     /// Force on particle j (particle i receives the opposite).
     pub force_on_j: DVec2,
@@ -456,11 +458,24 @@ pub enum CohesionError {
 /// assert!(bonds.is_empty());
 /// assert_eq!(std::mem::size_of::<NoCohesion>(), 0);
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct NoCohesion;
 
+/// The bond type of [`NoCohesion`]: uninhabited, so no value of it exists. Unlike
+/// [`std::convert::Infallible`] it implements serde's traits, so a simulation without
+/// cohesion can be saved like any other (a saved list of `NoBond`s is always empty).
+///
+/// ```
+/// use dem_cohesion::NoBond;
+/// let none: Vec<NoBond> = serde_json::from_str("[]").unwrap();
+/// assert!(none.is_empty());
+/// assert!(serde_json::from_str::<NoBond>("0").is_err());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum NoBond {}
+
 impl CohesionModel for NoCohesion {
-    type Bond = std::convert::Infallible;
+    type Bond = NoBond;
 
     fn bond(&self, _: &BondGeometry) -> Result<Self::Bond, CohesionError> {
         Err(CohesionError::NoBonds)

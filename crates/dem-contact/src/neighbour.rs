@@ -383,6 +383,85 @@ pub struct NeighbourList {
     row: Vec<u32>,
 }
 
+/// What a [`NeighbourList`] is saved as: its settings, its rebuild count and the centres and
+/// radii of its last rebuild. The grids and the pairs are an exact function of these (see
+/// the [module docs](self)), so loading rebuilds them: the loaded list has the same pairs,
+/// bit for bit, and rebuilds at the same steps as the saved one.
+#[derive(Serialize)]
+struct ListRef<'a> {
+    skin: f64,
+    levels: Levels,
+    built: bool,
+    rebuild_count: u64,
+    ref_centres: &'a [DVec2],
+    ref_radii: &'a [f64],
+}
+
+/// The owned form of [`ListRef`], read back.
+#[derive(Deserialize)]
+struct ListData {
+    skin: f64,
+    levels: Levels,
+    built: bool,
+    rebuild_count: u64,
+    ref_centres: Vec<DVec2>,
+    ref_radii: Vec<f64>,
+}
+
+/// Saves the settings, the rebuild count and the reference centres and radii (not the
+/// grids, which loading rebuilds).
+///
+/// ```
+/// use dem_contact::neighbour::NeighbourList;
+/// use glam::DVec2;
+/// let mut list = NeighbourList::new(0.1).unwrap();
+/// list.rebuild(&[DVec2::ZERO, DVec2::X, DVec2::new(5.0, 0.0)], &[0.5; 3]).unwrap();
+/// let json = serde_json::to_string(&list).unwrap();
+/// let back: NeighbourList = serde_json::from_str(&json).unwrap();
+/// assert_eq!(back.pairs(), list.pairs());
+/// assert_eq!(back.rebuild_count(), 1);
+/// ```
+impl Serialize for NeighbourList {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        ListRef {
+            skin: self.skin,
+            levels: self.levels,
+            built: self.built,
+            rebuild_count: self.rebuild_count,
+            ref_centres: &self.ref_centres,
+            ref_radii: &self.ref_radii,
+        }
+        .serialize(serializer)
+    }
+}
+
+/// Reads a saved list through the checks of [`NeighbourList::with_levels`] and
+/// [`NeighbourList::rebuild`], and rebuilds its grids and pairs.
+///
+/// ```
+/// use dem_contact::neighbour::NeighbourList;
+/// let bad = r#"{"skin":-1.0,"levels":"Single","built":false,"rebuild_count":0,
+///              "ref_centres":[],"ref_radii":[]}"#;
+/// assert!(serde_json::from_str::<NeighbourList>(bad).is_err());
+/// ```
+impl<'de> Deserialize<'de> for NeighbourList {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let data = ListData::deserialize(deserializer)?;
+        let mut list = Self::with_levels(data.skin, data.levels).map_err(D::Error::custom)?;
+        if data.built {
+            list.rebuild(&data.ref_centres, &data.ref_radii)
+                .map_err(D::Error::custom)?;
+        } else if !data.ref_centres.is_empty() || !data.ref_radii.is_empty() {
+            return Err(D::Error::custom(
+                "a neighbour list never built has no reference centres",
+            ));
+        }
+        list.rebuild_count = data.rebuild_count;
+        Ok(list)
+    }
+}
+
 impl NeighbourList {
     /// A list with one grid ([`Levels::Single`]) and the given skin.
     ///

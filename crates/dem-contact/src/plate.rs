@@ -182,7 +182,7 @@ pub struct PlateFriction {
 validated_serde!(PlateFriction, PfData, stiffness, friction);
 
 /// What the plate does to one particle in one step, from [`PlateFriction::force`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlateForce {
     /// The force on the particle, `Σ w_q τ_q` (N in SI).
     pub force: DVec2,

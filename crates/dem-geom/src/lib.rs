@@ -76,7 +76,7 @@ pub use overlap::{
     overlap_relative, overlap_relative_cached,
 };
 pub use planar::CleanUpError;
-pub use polygon::{ConvexPolygon, MAX_INPUT_VERTICES, MAX_VERTICES, PolygonError};
+pub use polygon::{ConvexPolygon, MAX_INPUT_VERTICES, MAX_VERTICES, PolygonError, PolygonParts};
 pub use pose::Pose;
 pub use simple::{SimplePolygon, SimplePolygonError};
 pub use wall::{Wall, WallError, overlap_wall, polygon_wall_overlap};

@@ -122,6 +122,96 @@ impl From<ConvexPolygon> for PolygonData {
     }
 }
 
+/// A [`ConvexPolygon`] exactly as it is stored: its vertices about the centroid and its
+/// mass properties, bit for bit. The serde form of a polygon is its vertex list, which
+/// reading recentres (moving the vertices by the round-off of their centroid); a
+/// checkpoint that must give the same bits back keeps these parts instead.
+///
+/// ```
+/// use dem_geom::{ConvexPolygon, glam::DVec2};
+/// let p = ConvexPolygon::new(&[DVec2::new(0.1, 0.0), DVec2::new(1.0, 0.3), DVec2::new(0.2, 0.9)]).unwrap();
+/// let back = ConvexPolygon::from_parts(p.to_parts()).unwrap();
+/// assert_eq!(back, p);
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolygonParts {
+    /// The vertices, counter-clockwise about the centroid.
+    pub vertices: Vec<DVec2>,
+    /// The area.
+    pub area: f64,
+    /// The polar moment of area about the centroid.
+    pub polar_moment: f64,
+    /// The largest distance of a vertex from the centroid.
+    pub bounding_radius: f64,
+}
+
+impl ConvexPolygon {
+    /// The polygon's exact parts (see [`PolygonParts`]).
+    ///
+    /// ```
+    /// use dem_geom::ConvexPolygon;
+    /// let sq = ConvexPolygon::rectangle(2.0, 1.0).unwrap();
+    /// assert_eq!(sq.to_parts().area, 2.0);
+    /// ```
+    pub fn to_parts(&self) -> PolygonParts {
+        PolygonParts {
+            vertices: self.vertices.clone(),
+            area: self.area,
+            polar_moment: self.polar_moment,
+            bounding_radius: self.bounding_radius,
+        }
+    }
+
+    /// The polygon with exactly these parts, after the checks of [`new`](Self::new): the
+    /// vertices must make a valid polygon that is already clean, counter-clockwise and
+    /// about its centroid, and the mass properties must be its own (to 10⁻⁹, relative).
+    ///
+    /// ```
+    /// use dem_geom::ConvexPolygon;
+    /// let mut parts = ConvexPolygon::rectangle(2.0, 1.0).unwrap().to_parts();
+    /// parts.area = 3.0;
+    /// assert!(ConvexPolygon::from_parts(parts).is_err());
+    /// ```
+    pub fn from_parts(parts: PolygonParts) -> Result<Self, PolygonError> {
+        const TOL: f64 = 1e-9;
+        let checked = Self::new(&parts.vertices)?;
+        let size = checked.bounding_radius;
+        let mismatch = |name, value| {
+            PolygonError::Invalid(InvalidValue::new(
+                OWNER,
+                name,
+                value,
+                "is not the polygon's own (the saved parts do not belong together)",
+            ))
+        };
+        if checked.vertices.len() != parts.vertices.len()
+            || checked
+                .vertices
+                .iter()
+                .zip(&parts.vertices)
+                .any(|(a, b)| (*a - *b).length() > TOL * size)
+        {
+            return Err(mismatch("vertices", parts.vertices.len() as f64));
+        }
+        let close = |a: f64, b: f64| (a - b).abs() <= TOL * b.abs();
+        if !close(parts.area, checked.area) {
+            return Err(mismatch("area", parts.area));
+        }
+        if !close(parts.polar_moment, checked.polar_moment) {
+            return Err(mismatch("polar moment", parts.polar_moment));
+        }
+        if !close(parts.bounding_radius, checked.bounding_radius) {
+            return Err(mismatch("bounding radius", parts.bounding_radius));
+        }
+        Ok(Self {
+            vertices: parts.vertices,
+            area: parts.area,
+            polar_moment: parts.polar_moment,
+            bounding_radius: parts.bounding_radius,
+        })
+    }
+}
+
 impl From<CleanUpError> for PolygonError {
     fn from(e: CleanUpError) -> Self {
         match e {
