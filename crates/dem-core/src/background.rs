@@ -71,9 +71,12 @@ impl BackgroundPlate {
 
 /// The per-particle data of the background plate, in contiguous arrays (empty when the
 /// scene has none).
-#[derive(Clone, Debug, Default)]
+///
+/// A checkpoint saves all but the quadrature, which loading rebuilds from the shapes.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct PlateContacts {
     pub plate: Option<BackgroundPlate>,
+    #[serde(skip)]
     quadrature: Vec<PlateQuadrature>,
     /// Quadrature-point displacements, `stride` per particle.
     state: Vec<DVec2>,
@@ -145,5 +148,54 @@ impl PlateContacts {
                     .force(q, &input, &mut state[..q.len()])
                     .unwrap_or_default();
             });
+    }
+}
+
+impl PlateContacts {
+    /// After loading the plate contacts of particles with `shapes`: rebuilds the
+    /// quadrature and checks the rest against it (one spring per quadrature point, one
+    /// pressure and one result per particle, all finite, pressures ≥ 0).
+    pub(crate) fn restore(
+        &mut self,
+        shapes: &[dem_geom::ConvexPolygon],
+    ) -> Result<(), InvalidValue> {
+        use crate::checkpoint::{OWNER, finite, length};
+        let Some(plate) = self.plate else {
+            let empty = self.state.is_empty()
+                && self.pressure.is_empty()
+                && self.results.is_empty()
+                && self.stride == 0;
+            return InvalidValue::require(
+                OWNER,
+                "plate contacts",
+                self.state.len() as f64,
+                empty,
+                "a scene without a plate has none",
+            )
+            .map(|_| ());
+        };
+        plate.validate()?;
+        self.quadrature = shapes.iter().map(PlateQuadrature::new).collect();
+        let stride = self
+            .quadrature
+            .iter()
+            .map(PlateQuadrature::len)
+            .max()
+            .unwrap_or(0);
+        length("plate quadrature stride", self.stride, stride)?;
+        length("plate springs", self.state.len(), stride * shapes.len())?;
+        length("plate pressures", self.pressure.len(), shapes.len())?;
+        length("plate results", self.results.len(), shapes.len())?;
+        finite("plate springs", self.state.iter().flat_map(|u| [u.x, u.y]))?;
+        for &p in &self.pressure {
+            InvalidValue::non_negative(OWNER, "plate pressures", p)?;
+        }
+        for r in &self.results {
+            finite(
+                "plate results",
+                [r.force.x, r.force.y, r.torque, r.energy, r.friction_power],
+            )?;
+        }
+        Ok(())
     }
 }

@@ -32,31 +32,50 @@ pub(crate) struct Bodies {
 impl Bodies {
     /// The constants of `particles` (validated by the builder).
     pub fn new(particles: &[crate::Particle]) -> Self {
-        let n = particles.len();
-        let stride = particles
+        let each = |f: fn(&Particle) -> f64| particles.iter().map(f).collect::<Vec<f64>>();
+        Self::from_parts(
+            particles.iter().map(|p| p.shape.clone()).collect(),
+            each(Particle::mass),
+            each(Particle::inertia),
+            each(|p| p.thickness),
+            particles.iter().map(|p| p.motion.constraint().0).collect(),
+        )
+    }
+
+    /// The constants of particles with these shapes, masses, inertias, thicknesses and
+    /// prescribed components (one each per particle, checked by the caller); the rest is
+    /// derived from the shapes. A checkpoint saves these parts only.
+    pub fn from_parts(
+        shapes: Vec<ConvexPolygon>,
+        mass: Vec<f64>,
+        inertia: Vec<f64>,
+        thickness: Vec<f64>,
+        prescribed: Vec<u8>,
+    ) -> Self {
+        let n = shapes.len();
+        let stride = shapes
             .iter()
-            .map(|p| p.shape.vertex_count())
+            .map(ConvexPolygon::vertex_count)
             .max()
             .unwrap_or(3);
         let mut local = vec![DVec2::ZERO; n * stride];
         let mut vertex_count = Vec::with_capacity(n);
-        for (i, p) in particles.iter().enumerate() {
-            let v = p.shape.vertices();
+        for (i, s) in shapes.iter().enumerate() {
+            let v = s.vertices();
             local[i * stride..i * stride + v.len()].copy_from_slice(v);
             vertex_count.push(v.len() as u8);
         }
-        let each = |f: fn(&Particle) -> f64| particles.iter().map(f).collect::<Vec<f64>>();
         Self {
             local,
             vertex_count,
             stride,
-            mass: each(Particle::mass),
-            inertia: each(Particle::inertia),
-            diameter: each(|p| p.shape.equal_area_diameter()),
-            radius: each(|p| p.shape.bounding_radius()),
-            thickness: each(|p| p.thickness),
-            prescribed: particles.iter().map(|p| p.motion.constraint().0).collect(),
-            shapes: particles.iter().map(|p| p.shape.clone()).collect(),
+            mass,
+            inertia,
+            diameter: shapes.iter().map(|s| s.equal_area_diameter()).collect(),
+            radius: shapes.iter().map(|s| s.bounding_radius()).collect(),
+            thickness,
+            prescribed,
+            shapes,
         }
     }
 

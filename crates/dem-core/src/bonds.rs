@@ -2,6 +2,7 @@
 
 use dem_cohesion::{BondKinematics, BondResponse, BondStatus, CohesionModel};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::view::BondEvent;
 use dem_integrate::Dof;
@@ -9,7 +10,11 @@ use dem_integrate::Dof;
 /// The intact bonds, sorted by pair (`i < j`), with the cohesion model's data for each, the
 /// response and status of the last step, what changed in the last step, and how many have
 /// broken since the start.
-#[derive(Debug)]
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(bound(
+    serialize = "B::Bond: Serialize",
+    deserialize = "B::Bond: Deserialize<'de>"
+))]
 pub(crate) struct BondSet<B: CohesionModel> {
     pairs: Vec<[u32; 2]>,
     data: Vec<B::Bond>,
@@ -160,4 +165,62 @@ fn retain_flagged<T>(v: &mut Vec<T>, keep: &[bool]) {
     debug_assert_eq!(v.len(), keep.len());
     let mut flags = keep.iter();
     v.retain(|_| *flags.next().expect("same length"));
+}
+
+impl<B: CohesionModel> BondSet<B> {
+    /// Checks a loaded set in a scene of `n` particles: bonds `[i, j]`, `i < j < n`, sorted
+    /// without repeats (the builder's checks), one datum, response and status per bond,
+    /// finite responses, events naming particles that exist.
+    pub(crate) fn check_loaded(&self, n: usize) -> Result<(), crate::DemError> {
+        use crate::checkpoint::{finite, length};
+        length("bond data", self.data.len(), self.pairs.len())?;
+        length("bond responses", self.responses.len(), self.pairs.len())?;
+        length("bond status", self.status.len(), self.pairs.len())?;
+        for (index, &[i, j]) in self.pairs.iter().enumerate() {
+            let reason = if i as usize >= n || j as usize >= n {
+                Some("no such particle")
+            } else if i >= j {
+                Some("a bond is given as [i, j] with i < j")
+            } else if index > 0 && self.pairs[index - 1] >= [i, j] {
+                Some("the saved bonds are out of order or repeated")
+            } else {
+                None
+            };
+            if let Some(reason) = reason {
+                return Err(crate::DemError::InvalidBond {
+                    index,
+                    i,
+                    j,
+                    reason,
+                });
+            }
+        }
+        for r in &self.responses {
+            let [fx, fy] = r.force_on_j.to_array();
+            finite(
+                "bond responses",
+                [
+                    fx,
+                    fy,
+                    r.torque[0],
+                    r.torque[1],
+                    r.energy,
+                    r.dissipation_power,
+                ],
+            )?;
+        }
+        for e in &self.events {
+            let [i, j] = e.pair;
+            if i >= j || j as usize >= n {
+                return Err(dem_geom::InvalidValue::new(
+                    crate::checkpoint::OWNER,
+                    "bond events",
+                    f64::from(j),
+                    "an event names particles that do not exist",
+                )
+                .into());
+            }
+        }
+        Ok(())
+    }
 }

@@ -4,7 +4,7 @@
 ///
 /// The time is advanced by adding Δt once per step (not as `steps · Δt`), so that Δt may
 /// change during a run.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Clock {
     /// The time step Δt (s in SI).
     pub dt: f64,

@@ -1,10 +1,11 @@
 //! A set of candidate contacts: pairs, their histories and their last results.
 
-use dem_geom::glam::DVec2;
+use dem_geom::{InvalidValue, glam::DVec2};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// What the force pass found for one candidate pair at the last step.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct PairResult {
     pub active: bool,
     /// Force on the second body; the first receives the opposite.
@@ -27,15 +28,21 @@ pub(crate) struct PairResult {
 /// [`relist`](Self::relist) takes a new sorted list and carries the history of every pair
 /// that stays; the old arrays are kept as spares, so that relisting allocates nothing once
 /// the arrays have grown to their working size.
-#[derive(Clone, Debug, Default)]
+///
+/// A checkpoint saves the pairs, histories and results; the suppressed flags are rebuilt
+/// from the bonds on loading, and the spares are scratch.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct ContactSet<S> {
     pairs: Vec<[u32; 2]>,
     states: Vec<S>,
     results: Vec<PairResult>,
     /// Per pair: whether another interaction carries it and its contact is off (empty when
     /// no pair is suppressed).
+    #[serde(skip)]
     suppressed: Vec<bool>,
+    #[serde(skip)]
     spare_pairs: Vec<[u32; 2]>,
+    #[serde(skip)]
     spare_states: Vec<S>,
 }
 
@@ -113,6 +120,51 @@ impl<S: Default + Clone + Send> ContactSet<S> {
                     kernel(pair, st)
                 };
             });
+    }
+}
+
+impl<S> ContactSet<S> {
+    /// Checks a loaded set: one history and one result per pair, finite results, pairs
+    /// sorted without repeats whose first index is below `first` and second below
+    /// `second` (and above the first when `ordered`: two particles).
+    pub(crate) fn check_loaded(
+        &self,
+        name: &'static str,
+        first: usize,
+        second: usize,
+        ordered: bool,
+    ) -> Result<(), InvalidValue> {
+        use crate::checkpoint::{finite, length};
+        length(name, self.states.len(), self.pairs.len())?;
+        length(name, self.results.len(), self.pairs.len())?;
+        for (k, &[i, j]) in self.pairs.iter().enumerate() {
+            let sorted = k == 0 || self.pairs[k - 1] < [i, j];
+            let inside = (i as usize) < first && (j as usize) < second && (!ordered || i < j);
+            if !(sorted && inside) {
+                return Err(InvalidValue::new(
+                    crate::checkpoint::OWNER,
+                    name,
+                    k as f64,
+                    "this pair is out of order or names a body that does not exist",
+                ));
+            }
+        }
+        for r in &self.results {
+            let v = [r.force_on_j, r.point, r.normal];
+            finite(name, v.iter().flat_map(|v| [v.x, v.y]))?;
+            finite(
+                name,
+                [
+                    r.torque_i,
+                    r.torque_j,
+                    r.area,
+                    r.energy,
+                    r.damping_power,
+                    r.friction_power,
+                ],
+            )?;
+        }
+        Ok(())
     }
 }
 

@@ -114,7 +114,7 @@ pub(crate) fn gravity_potential(bodies: &Bodies, dofs: &[Dof], gravity: DVec2) -
 }
 
 /// The ledger and the reference of the gravity potential it measures gravity's work from.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct EnergyBook {
     pub ledger: EnergyLedger,
     /// Σ M g·x at the start, moved when a constraint change moves it.
@@ -210,5 +210,25 @@ impl EnergyBook {
     /// Books energy released at once (the energy a bond still held when it broke).
     pub fn release(&mut self, energy: f64) {
         self.ledger.bond_dissipation += energy;
+    }
+}
+
+impl EnergyBook {
+    /// Checks a loaded ledger: every term and the gravity reference finite.
+    pub(crate) fn check_loaded(&self) -> Result<(), dem_geom::InvalidValue> {
+        let e = &self.ledger;
+        crate::checkpoint::finite(
+            "energy ledger",
+            [
+                e.kinetic,
+                e.elastic,
+                e.gravity_work,
+                e.driver_work,
+                e.damping_dissipation,
+                e.friction_dissipation,
+                e.bond_dissipation,
+                self.gravity_reference,
+            ],
+        )
     }
 }

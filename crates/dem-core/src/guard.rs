@@ -67,6 +67,7 @@ use dem_geom::{
     glam::{DVec2, DVec3},
 };
 use dem_integrate::Dof;
+use serde::{Deserialize, Serialize};
 
 use crate::EnergyLedger;
 use crate::contacts::PairResult;
@@ -84,7 +85,7 @@ const OWNER: &str = "RunGuard";
 /// let inverted = Domain::Box { min: DVec2::splat(1.0), max: DVec2::splat(-1.0) };
 /// assert!(RunGuard::default().with_domain(inverted).is_err());
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[non_exhaustive]
 pub enum Domain {
     /// The bounding box of the initial particles and of the walls' defining points, grown
@@ -167,7 +168,8 @@ impl Domain {
 /// let err = RunGuard::default().with_overlap_limit(-1.0).unwrap_err();
 /// assert_eq!(err.name, "overlap limit");
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RunGuardData", into = "RunGuardData")]
 pub struct RunGuard {
     energy_tolerance: f64,
     overlap_limit: f64,
@@ -381,17 +383,24 @@ pub struct GuardTrip {
 
 /// What the guard keeps between steps: the limits, the resolved domain, the reference of
 /// the energy balance and the largest energy seen.
-#[derive(Clone, Debug)]
+///
+/// A checkpoint saves the limits, the domain, the balance's reference and the largest
+/// energy seen; the rest follows from the scene and is rebuilt on loading
+/// ([`restore`](Self::restore)).
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub(crate) struct Guard {
     pub limits: RunGuard,
     domain: Option<(DVec2, DVec2)>,
     /// Particle areas (m² in SI).
+    #[serde(skip)]
     areas: Vec<f64>,
     balance_start: f64,
     scale: f64,
     /// Σ ½M(10⁻⁶r)², the floor times Δt² (J·s² in SI).
+    #[serde(skip)]
     floor: f64,
     /// Whether the ledger is complete (the contact law has a potential).
+    #[serde(skip)]
     balances: bool,
 }
 
@@ -557,4 +566,65 @@ pub(crate) fn scene_bounds(centres: &[DVec2], radius: &[f64], walls: &[Wall]) ->
         }
     }
     (lo, hi)
+}
+
+/// A [`RunGuard`] as it is saved, read back through the checks of its setters.
+#[derive(Serialize, Deserialize)]
+struct RunGuardData {
+    energy_tolerance: f64,
+    overlap_limit: f64,
+    step_motion_limit: f64,
+    domain: Domain,
+}
+
+impl TryFrom<RunGuardData> for RunGuard {
+    type Error = InvalidValue;
+    fn try_from(d: RunGuardData) -> Result<Self, InvalidValue> {
+        RunGuard::default()
+            .with_energy_tolerance(d.energy_tolerance)?
+            .with_overlap_limit(d.overlap_limit)?
+            .with_step_motion_limit(d.step_motion_limit)?
+            .with_domain(d.domain)
+    }
+}
+
+impl From<RunGuard> for RunGuardData {
+    fn from(g: RunGuard) -> Self {
+        Self {
+            energy_tolerance: g.energy_tolerance,
+            overlap_limit: g.overlap_limit,
+            step_motion_limit: g.step_motion_limit,
+            domain: g.domain,
+        }
+    }
+}
+
+impl Guard {
+    /// After loading: puts back what follows from the scene (as
+    /// [`set_guard`](crate::Simulation::set_guard) computes it) and checks what was saved.
+    pub(crate) fn restore(
+        &mut self,
+        areas: Vec<f64>,
+        floor: f64,
+        balances: bool,
+    ) -> Result<(), InvalidValue> {
+        let owner = crate::checkpoint::OWNER;
+        if let Some((lo, hi)) = self.domain {
+            // NaN fails the comparisons; an infinite side (a huge margin) is a box still.
+            if !(lo.x <= hi.x && lo.y <= hi.y) {
+                return Err(InvalidValue::new(
+                    owner,
+                    "guard domain",
+                    lo.x,
+                    "must be a box",
+                ));
+            }
+        }
+        InvalidValue::finite(owner, "guard balance reference", self.balance_start)?;
+        InvalidValue::non_negative(owner, "guard energy scale", self.scale)?;
+        self.areas = areas;
+        self.floor = floor;
+        self.balances = balances;
+        Ok(())
+    }
 }

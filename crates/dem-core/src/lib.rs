@@ -86,6 +86,7 @@ mod background;
 mod bodies;
 mod bonds;
 mod builder;
+pub mod checkpoint;
 mod clock;
 mod cohesive;
 mod contacts;
@@ -113,6 +114,7 @@ pub use dem_mesh as mesh;
 
 pub use background::{BackgroundPlate, PlatePressure};
 pub use builder::SimulationBuilder;
+pub use checkpoint::Checkpoint;
 pub use cohesive::{Bonds, bonds_from_adjacency, bonds_from_adjacency_with};
 pub use deposition::{Deposited, Deposition};
 pub use energy::EnergyLedger;

@@ -259,7 +259,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     }
 
     /// Switches the contact of bonded pairs off when the cohesion model carries it.
-    fn suppress_bonded_contacts(&mut self) {
+    pub(crate) fn suppress_bonded_contacts(&mut self) {
         if !self.cohesion.contact_while_bonded() {
             self.particle_contacts.suppress(self.bonds.pairs());
         }

@@ -51,7 +51,7 @@ pub trait SimulationView {
 }
 
 /// A change of a bond's status during a step: damage started or the bond broke.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct BondEvent {
     /// The step at whose end the change was seen.
     pub step: u64,

@@ -155,10 +155,12 @@ fn anchor(w: &Wall) -> (DVec2, DVec2) {
 }
 
 /// The walls of a simulation and their motion.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct Walls {
+    #[serde(with = "crate::checkpoint::exact_walls")]
     initial: Vec<Wall>,
     /// Geometry at the current step.
+    #[serde(with = "crate::checkpoint::exact_walls")]
     pub current: Vec<Wall>,
     pub motion: Vec<WallMotion>,
     pub displacement: Vec<DVec2>,
@@ -267,5 +269,39 @@ impl Walls {
 
     pub fn mark_listed(&mut self) {
         self.listed_at.copy_from_slice(&self.displacement);
+    }
+}
+
+impl Walls {
+    /// Checks loaded walls: every array one entry per wall, the motions as
+    /// [`set_wall_motion`](crate::Simulation::set_wall_motion) checks them, the kinematics,
+    /// reactions and servo integrals finite, the geometry as the builder checks it.
+    pub(crate) fn check_loaded(&self) -> Result<(), crate::DemError> {
+        use crate::checkpoint::{finite, length};
+        let n = self.current.len();
+        for (index, wall) in self.current.iter().chain(&self.initial).enumerate() {
+            wall.validate()
+                .map_err(|source| crate::DemError::InvalidWall {
+                    index: index % n.max(1),
+                    source,
+                })?;
+        }
+        length("initial walls", self.initial.len(), n)?;
+        length("wall motions", self.motion.len(), n)?;
+        for v in [
+            &self.displacement,
+            &self.velocity,
+            &self.reaction,
+            &self.listed_at,
+        ] {
+            length("wall kinematics", v.len(), n)?;
+            finite("wall kinematics", v.iter().flat_map(|d| [d.x, d.y]))?;
+        }
+        length("servo integrals", self.integral.len(), n)?;
+        finite("servo integrals", self.integral.iter().copied())?;
+        for (w, m) in self.motion.iter().enumerate() {
+            m.validate(w, n)?;
+        }
+        Ok(())
     }
 }
