@@ -316,6 +316,10 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         InvalidValue::finite_vector(OWNER, "gravity", c.gravity)?;
         InvalidValue::positive(OWNER, "dt", c.clock.dt)?;
         InvalidValue::finite(OWNER, "time", c.clock.time)?;
+        if c.clock.steps == u64::MAX {
+            let reason = "leaves no step to take";
+            return Err(InvalidValue::new(OWNER, "steps", c.clock.steps as f64, reason).into());
+        }
         c.walls.check_loaded()?;
         let mut plate = c.plate;
         plate.restore(&bodies.shapes)?;

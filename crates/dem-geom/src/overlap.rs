@@ -1060,15 +1060,72 @@ const CACHE_LINES: usize = 8;
 /// overlap of two particles changes little, so the next call first tries the same
 /// boundary. `Default` means "nothing known" (the first call, or the pair was apart).
 ///
+/// Read through serde, a cache is checked: at most 8 lines, each naming an edge index below
+/// [`MAX_VERTICES`](crate::MAX_VERTICES) (a saved one from a damaged file must not send the
+/// warm start out of its arrays).
+///
 /// ```
 /// use dem_geom::OverlapCache;
 /// assert!(OverlapCache::default().is_empty());
+/// assert!(serde_json::from_str::<OverlapCache>(r#"{"lines":[0,1,2,0,0,0,0,0],"len":3}"#).is_ok());
+/// assert!(serde_json::from_str::<OverlapCache>(r#"{"lines":[0,0,0,0,0,0,0,0],"len":9}"#).is_err());
+/// assert!(serde_json::from_str::<OverlapCache>(r#"{"lines":[0,1,127,0,0,0,0,0],"len":3}"#).is_err());
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(try_from = "CacheData", into = "CacheData")]
 pub struct OverlapCache {
     /// Bit 7: edge of B (else of A); bits 0–6: the edge index.
     lines: [u8; CACHE_LINES],
     len: u8,
+}
+
+/// The serialised form of an [`OverlapCache`], checked on the way in.
+#[derive(Serialize, Deserialize)]
+struct CacheData {
+    lines: [u8; CACHE_LINES],
+    len: u8,
+}
+
+impl TryFrom<CacheData> for OverlapCache {
+    type Error = crate::InvalidValue;
+    fn try_from(d: CacheData) -> Result<Self, crate::InvalidValue> {
+        let len = d.len as usize;
+        if len > CACHE_LINES {
+            let reason = "an overlap cache holds at most 8 lines";
+            return Err(crate::InvalidValue::new(
+                "OverlapCache",
+                "len",
+                len as f64,
+                reason,
+            ));
+        }
+        if let Some(&bad) = d.lines[..len]
+            .iter()
+            .find(|&&c| (c & 0x7f) as usize >= MAX_VERTICES)
+        {
+            let reason = "names an edge beyond the largest polygon";
+            let index = f64::from(bad & 0x7f);
+            return Err(crate::InvalidValue::new(
+                "OverlapCache",
+                "edge",
+                index,
+                reason,
+            ));
+        }
+        Ok(Self {
+            lines: d.lines,
+            len: d.len,
+        })
+    }
+}
+
+impl From<OverlapCache> for CacheData {
+    fn from(c: OverlapCache) -> Self {
+        Self {
+            lines: c.lines,
+            len: c.len,
+        }
+    }
 }
 
 impl OverlapCache {
