@@ -27,12 +27,14 @@ fn scratch(name: &str) -> std::path::PathBuf {
 
 /// Runs `make()` to `n` straight, and to `k`, through a file, then on to `n`; asserts the
 /// same bits, and returns the straight run for the caller's checks that the scene shows
-/// something.
+/// something. When `relist` is set, the neighbour list must also rebuild after the stop
+/// (so that the resumed list is shown to rebuild at the same steps).
 fn stop_and_resume<C, B, I>(
     name: &str,
     make: impl Fn() -> Simulation<C, B, I>,
     k: u64,
     n: u64,
+    relist: bool,
 ) -> Simulation<C, B, I>
 where
     C: ContactLaw + Clone,
@@ -69,6 +71,7 @@ where
         again == saved,
         "{name}: saving a loaded state gives another file"
     );
+    let rebuilds_at_stop = first.neighbour_rebuilds();
     drop(first);
 
     resumed.run(n - k, &mut ()).unwrap();
@@ -81,6 +84,12 @@ where
         dem_io::to_bytes(&resumed).unwrap() == dem_io::to_bytes(&straight).unwrap(),
         "{name}: the resumed run's state differs from the straight one's"
     );
+    if relist {
+        assert!(
+            straight.neighbour_rebuilds() > rebuilds_at_stop,
+            "{name}: the list did not rebuild after the stop"
+        );
+    }
     straight
 }
 
@@ -131,13 +140,25 @@ fn tillemans_herrmann() -> Composite<TillemansHerrmann, CoulombSpring> {
 
 #[test]
 fn feng_owen_with_gear_resumes_bit_for_bit() {
-    let sim = stop_and_resume("fo-gear", || gas(feng_owen(), GearPc5::default()), 250, 600);
+    let sim = stop_and_resume(
+        "fo-gear",
+        || gas(feng_owen(), GearPc5::default()),
+        250,
+        600,
+        true,
+    );
     assert_busy(&sim);
 }
 
 #[test]
 fn feng_owen_with_verlet_resumes_bit_for_bit() {
-    let sim = stop_and_resume("fo-verlet", || gas(feng_owen(), VelocityVerlet), 250, 600);
+    let sim = stop_and_resume(
+        "fo-verlet",
+        || gas(feng_owen(), VelocityVerlet),
+        250,
+        600,
+        true,
+    );
     assert_busy(&sim);
 }
 
@@ -148,6 +169,7 @@ fn tillemans_herrmann_with_gear_resumes_bit_for_bit() {
         || gas(tillemans_herrmann(), GearPc5::default()),
         250,
         600,
+        true,
     );
     assert_busy(&sim);
 }
@@ -159,6 +181,7 @@ fn tillemans_herrmann_with_verlet_resumes_bit_for_bit() {
         || gas(tillemans_herrmann(), VelocityVerlet),
         250,
         600,
+        true,
     );
     assert_busy(&sim);
 }
@@ -235,7 +258,7 @@ fn brittle_beams_resume_bit_for_bit() {
             200.0,
         )
     };
-    stop_and_resume("brittle", make, 300, 800);
+    stop_and_resume("brittle", make, 300, 800, false);
     assert_breaking("brittle", make, 300, 800);
 }
 
@@ -248,7 +271,7 @@ fn damage_beams_resume_bit_for_bit() {
             200.0,
         )
     };
-    stop_and_resume("damage", make, 300, 800);
+    stop_and_resume("damage", make, 300, 800, false);
     assert_breaking("damage", make, 300, 800);
 }
 
@@ -261,7 +284,7 @@ fn softening_interfaces_resume_bit_for_bit() {
             0.5,
         )
     };
-    let sim = stop_and_resume("interface", make, 300, 800);
+    let sim = stop_and_resume("interface", make, 300, 800, false);
     assert!(
         sim.bond_events().len() + sim.broken_bond_count() as usize > 0
             || sim.energy().bond_dissipation > 0.0,
@@ -308,7 +331,7 @@ fn loaded_box() -> Simulation<Composite<FengOwen, CoulombSpring>> {
 #[test]
 fn walls_servos_plate_and_drivers_resume_bit_for_bit() {
     let k = 300;
-    let sim = stop_and_resume("walls", loaded_box, k, 700);
+    let sim = stop_and_resume("walls", loaded_box, k, 700, true);
     assert!(
         sim.wall_displacement(3).length() > 0.0,
         "the servo never moved"
@@ -338,7 +361,7 @@ fn a_resumed_run_keeps_its_loading_changes_and_time_step() {
         sim.set_guard(Some(RunGuard::default().with_overlap_limit(0.5).unwrap()));
         sim
     };
-    stop_and_resume("changes", make, 200, 500);
+    stop_and_resume("changes", make, 200, 500, true);
 }
 
 #[test]
@@ -353,7 +376,7 @@ fn a_serial_run_resumes_serial_and_gives_the_parallel_bits() {
         let dt = 0.3 * b.stable_dt().unwrap().dt;
         b.dt(dt).build().unwrap()
     };
-    stop_and_resume("serial", make, 200, 400);
+    stop_and_resume("serial", make, 200, 400, true);
 }
 
 #[test]
