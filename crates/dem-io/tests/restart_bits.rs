@@ -402,3 +402,16 @@ fn a_checkpoint_costs_a_few_hundred_bytes_per_particle() {
     );
     assert!(per_particle < 1500.0, "{per_particle}");
 }
+
+#[test]
+fn the_damped_gear_integrator_resumes_bit_for_bit() {
+    use dem_core::integrate::GearPc5Damped;
+    let sim = stop_and_resume(
+        "fo-gear-damped",
+        || gas(feng_owen(), GearPc5Damped),
+        250,
+        600,
+        true,
+    );
+    assert_busy(&sim);
+}
