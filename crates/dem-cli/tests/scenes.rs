@@ -1,0 +1,186 @@
+//! The shipped scenes: each parses, checks and runs a few steps; a small scene runs to
+//! completion and writes the energy CSV.
+
+use std::path::{Path, PathBuf};
+
+use dem_cli::{RunOptions, SceneFile};
+
+fn scene(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes")
+        .join(name)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("dem-cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Parses, checks, and runs `steps` steps into a scratch folder.
+fn check_and_run(name: &str, steps: u64) -> dem_cli::RunReport {
+    let file = SceneFile::read(scene(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let report = file.check().unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert!(report.particles > 0, "{name}");
+    assert!(report.dt <= report.estimate.dt, "{name}: {report}");
+    assert!(
+        report.steps > steps,
+        "{name}: the scene is longer than the test's run"
+    );
+    let options = RunOptions {
+        out: Some(scratch(name)),
+        progress: false,
+    };
+    let run = file
+        .with_steps(steps)
+        .run(&options)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_eq!(run.steps, steps);
+    assert!(run.energy.kinetic.is_finite());
+    run
+}
+
+#[test]
+fn default_scene_checks_and_runs() {
+    let file = SceneFile::default_scene();
+    let report = file.check().unwrap();
+    assert_eq!(report.particles, 120);
+    // dt = "estimate" with fraction 0.5 (of the estimate made before the build; the
+    // report's is made at the chosen Δt, which the Coulomb spring's stiffness depends on).
+    let ratio = report.dt / report.estimate.dt;
+    assert!((0.4..=1.0).contains(&ratio), "{report}");
+    let path = scene("default.toml");
+    assert_eq!(
+        std::fs::read_to_string(path).unwrap(),
+        dem_cli::DEFAULT_SCENE
+    );
+    check_and_run("default.toml", 20);
+}
+
+#[test]
+fn settle_scene_checks_and_runs() {
+    let run = check_and_run("settle.toml", 20);
+    assert_eq!(run.check.particles, 300);
+    assert_eq!(run.check.walls, 3);
+    assert!(run.energy.gravity_work > 0.0);
+}
+
+#[test]
+fn biaxial_scene_checks_and_runs() {
+    let run = check_and_run("biaxial.toml", 20);
+    assert!(
+        (100..250).contains(&run.check.particles),
+        "{}",
+        run.check.particles
+    );
+    assert_eq!(run.check.walls, 4);
+    assert!(
+        run.check
+            .model
+            .contains("TillemansHerrmann, ViscousCoulomb>, NoCohesion, VelocityVerlet")
+    );
+}
+
+#[test]
+fn glued_nuts_scene_checks_and_runs() {
+    let run = check_and_run("glued_nuts.toml", 20);
+    assert_eq!(run.check.particles, 22);
+    assert!(run.check.bonds > 40, "{}", run.check.bonds);
+    assert!(run.check.model.contains("DamageBeam"));
+    // The top row is driven: the drivers do work.
+    assert!(run.energy.driver_work != 0.0);
+}
+
+/// Ten hexagons fall onto a floor for 250 steps; a row every 100 steps and one at the start.
+const SMALL: &str = r#"
+gravity = [0.0, -9.81]
+[specimen.hexagons]
+lines = 2
+per_line = 5
+across_flats = 0.01
+gap = 0.001
+[material]
+density = 2500.0
+[contact.normal.feng_owen]
+stiffness = 1e10
+[[walls]]
+half_plane = { point = [0.0, -0.001], normal = [0.0, 1.0] }
+[run]
+integrator = "verlet"
+dt = "estimate"
+fraction = 0.2
+steps = 250
+[output]
+every = 100
+energy_csv = "ledger.csv"
+"#;
+
+#[test]
+fn a_run_to_completion_writes_the_energy_csv() {
+    let out = scratch("small");
+    let file = SceneFile::parse(SMALL, None).unwrap();
+    let report = file
+        .run(&RunOptions {
+            out: Some(out.clone()),
+            progress: false,
+        })
+        .unwrap();
+    assert_eq!(report.steps, 250);
+    let path = out.join("ledger.csv");
+    assert_eq!(
+        report.csv.as_ref().map(|(p, n)| (p.clone(), *n)),
+        Some((path.clone(), 3))
+    );
+    let mut reader = csv::Reader::from_path(&path).unwrap();
+    let header: Vec<String> = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    assert_eq!(
+        header,
+        [
+            "step",
+            "time_s",
+            "kinetic_J",
+            "elastic_J",
+            "gravity_work_J",
+            "driver_work_J",
+            "damping_dissipation_J",
+            "friction_dissipation_J",
+            "bond_dissipation_J",
+            "balance_J",
+            "contacts",
+            "bonds",
+            "broken_bonds"
+        ]
+    );
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 3);
+    let steps: Vec<&str> = rows.iter().map(|r| &r[0]).collect();
+    assert_eq!(steps, ["0", "100", "200"]);
+    // The falling hexagons gained kinetic energy from gravity.
+    let kinetic: f64 = rows[2][2].parse().unwrap();
+    assert!(kinetic > 0.0);
+    let time: f64 = rows[2][1].parse().unwrap();
+    assert!((time - 200.0 * report.check.dt).abs() < 1e-12);
+}
+
+#[test]
+fn a_scene_without_output_writes_nothing() {
+    let out = scratch("no-output");
+    let text = SMALL.split("[output]").next().unwrap();
+    let report = SceneFile::parse(text, None)
+        .unwrap()
+        .with_steps(10)
+        .run(&RunOptions {
+            out: Some(out.clone()),
+            progress: false,
+        })
+        .unwrap();
+    assert!(report.csv.is_none());
+    assert!(!out.exists());
+}
