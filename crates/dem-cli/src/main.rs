@@ -80,10 +80,10 @@ fn main() -> ExitCode {
             let options = RunOptions {
                 out: out.clone(),
                 progress: !no_progress && std::io::stderr().is_terminal(),
+                announce: true,
             };
             println!("{}", title(&file, scene.as_ref()));
             let report = file.run(&options)?;
-            println!("{}", report.check);
             println!("{report}");
             Ok(())
         }),

@@ -35,6 +35,9 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     /// Whether to draw the progress bar (on stderr, when it is a terminal).
     pub progress: bool,
+    /// Whether to print the scene as built (the [`CheckReport`]) to stdout before the run
+    /// starts, as `dem run` does.
+    pub announce: bool,
 }
 
 /// What `dem check` found: the scene as built.
@@ -359,6 +362,9 @@ where
         Job::Check => return Ok(Outcome::Checked(check)),
         Job::Run(options) => options,
     };
+    if options.announce {
+        println!("{check}");
+    }
 
     let mut writer = match &output {
         Some(o) => {

@@ -32,6 +32,7 @@ fn check_and_run(name: &str, steps: u64) -> dem_cli::RunReport {
     let options = RunOptions {
         out: Some(scratch(name)),
         progress: false,
+        announce: false,
     };
     let run = file
         .with_steps(steps)
@@ -125,6 +126,7 @@ fn a_run_to_completion_writes_the_energy_csv() {
         .run(&RunOptions {
             out: Some(out.clone()),
             progress: false,
+            announce: false,
         })
         .unwrap();
     assert_eq!(report.steps, 250);
@@ -179,8 +181,55 @@ fn a_scene_without_output_writes_nothing() {
         .run(&RunOptions {
             out: Some(out.clone()),
             progress: false,
+            announce: false,
         })
         .unwrap();
     assert!(report.csv.is_none());
     assert!(!out.exists());
+}
+
+/// Every combination of normal law, tangential law, cohesion model and integrator builds
+/// (each is its own monomorphised simulation) and takes a few steps.
+#[test]
+fn every_combination_of_laws_builds_and_steps() {
+    let normals = [
+        "[contact.normal.feng_owen]\nstiffness = 1e10\ndamping = 10.0",
+        "[contact.normal.tillemans_herrmann]\nstiffness = 1e8\ndamping = 100.0",
+    ];
+    let tangentials = [
+        "",
+        "[contact.tangential.coulomb_spring]\nstiffness = 1e6\nfriction = 0.3",
+        "[contact.tangential.viscous_coulomb]\nfriction = 0.3\ndamping = 100.0",
+    ];
+    let cohesions = [
+        "",
+        "[cohesion.brittle_beam]\nyoungs_modulus = 1e8\npoisson_ratio = 0.2\nmax_strain = 0.03\nmax_rotation = 0.05",
+        "[cohesion.damage_beam]\nyoungs_modulus = 1e6\nshear_modulus = 4e5\ndamage_strain = 1e-3\nfailure_strain = 0.2",
+        "[cohesion.softening_interface]\nnormal_stiffness = 2e12\ntangential_stiffness = 6e11\n\
+         tensile_strength = 4e5\nshear_strength = 1.2e6\nnormal_fracture_energy = 50.0\n\
+         shear_fracture_energy = 600.0\nfriction_angle = 0.464\ncutoff_angle = 0.1745",
+    ];
+    let mut models = std::collections::BTreeSet::new();
+    for n in normals {
+        for t in tangentials {
+            for c in cohesions {
+                for integrator in ["gear", "verlet"] {
+                    let text = format!(
+                        "[specimen.hexagons]\nlines = 2\nper_line = 3\nacross_flats = 0.01\n\
+                         [material]\ndensity = 2500.0\n{n}\n{t}\n{c}\n\
+                         [run]\nintegrator = \"{integrator}\"\ndt = \"estimate\"\nsteps = 5\n"
+                    );
+                    let file =
+                        SceneFile::parse(&text, None).unwrap_or_else(|e| panic!("{text}\n{e}"));
+                    let run = file
+                        .run(&RunOptions::default())
+                        .unwrap_or_else(|e| panic!("{text}\n{e}"));
+                    assert_eq!(run.steps, 5);
+                    assert_eq!(run.check.bonds > 0, !c.is_empty(), "{text}");
+                    models.insert(run.check.model);
+                }
+            }
+        }
+    }
+    assert_eq!(models.len(), 48);
 }
