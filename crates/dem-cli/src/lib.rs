@@ -188,6 +188,7 @@ impl SceneFile {
                 dir: self.output_dir(options),
                 every: o.every,
                 file: o.energy_csv.clone(),
+                walls_file: o.walls_csv.clone(),
             }),
             _ => None,
         };

@@ -136,6 +136,16 @@ pub(crate) fn prepare(s: &Scene) -> Result<Prepared, SceneError> {
             "must be at least 1",
         ));
     }
+    if let Some(o) = &s.output
+        && o.walls_csv.is_some()
+        && s.walls.is_empty()
+    {
+        return Err(SceneError::value(
+            "output.walls_csv",
+            None,
+            "the scene has no walls",
+        ));
+    }
     let (particles, specimen, specimen_key) = specimen(&s.specimen, density, thickness)?;
     if !matches!(cohesion, Cohesion::None) && specimen.is_none() {
         return Err(SceneError::value(

@@ -95,6 +95,8 @@ pub struct RunReport {
     pub broken_bonds: u64,
     /// The energy CSV written, and its number of data rows.
     pub csv: Option<(PathBuf, usize)>,
+    /// The walls' CSV written (same rows).
+    pub walls_csv: Option<PathBuf>,
 }
 
 impl std::fmt::Display for RunReport {
@@ -131,6 +133,9 @@ impl std::fmt::Display for RunReport {
         if let Some((path, rows)) = &self.csv {
             write!(f, "\nwrote {} ({rows} rows)", path.display())?;
         }
+        if let Some(path) = &self.walls_csv {
+            write!(f, "\nwrote {}", path.display())?;
+        }
         Ok(())
     }
 }
@@ -146,6 +151,7 @@ pub(crate) struct Output {
     pub dir: PathBuf,
     pub every: u64,
     pub file: String,
+    pub walls_file: Option<String>,
 }
 
 /// The scene's choices onto the library's types: the normal law.
@@ -285,6 +291,19 @@ fn energy_row<C: ContactLaw, B: CohesionModel, I: Integrator>(
     }
 }
 
+/// One row of the walls' CSV: step, time, and per wall its displacement and the force of
+/// the particles on it.
+fn wall_row<C: ContactLaw, B: CohesionModel, I: Integrator>(
+    s: &Simulation<C, B, I>,
+) -> Vec<String> {
+    let mut row = vec![s.step_count().to_string(), s.time().to_string()];
+    for k in 0..s.walls().len() {
+        let (d, f) = (s.wall_displacement(k), s.wall_force(k));
+        row.extend([d.x, d.y, f.x, f.y].map(|v| v.to_string()));
+    }
+    row
+}
+
 fn model_name(p: &Prepared) -> String {
     let normal = match p.normal {
         Normal::FengOwen(_) => "FengOwen",
@@ -385,11 +404,32 @@ where
         path: path.display().to_string(),
         source,
     };
+    let walls_path = output
+        .as_ref()
+        .and_then(|o| Some(o.dir.join(o.walls_file.as_ref()?)));
+    let mut walls_writer = match walls_path {
+        Some(path) => {
+            let mut w = csv::Writer::from_path(&path).map_err(|e| csv_error(&path, e))?;
+            let mut header = vec!["step".to_owned(), "time_s".to_owned()];
+            for k in 0..sim.walls().len() {
+                for column in ["dx_m", "dy_m", "fx_N", "fy_N"] {
+                    header.push(format!("wall{k}_{column}"));
+                }
+            }
+            w.write_record(&header).map_err(|e| csv_error(&path, e))?;
+            Some((w, path))
+        }
+        None => None,
+    };
     let mut rows = 0usize;
     if let Some((w, path)) = &mut writer {
         w.serialize(energy_row(&sim))
             .map_err(|e| csv_error(path, e))?;
         rows += 1;
+    }
+    if let Some((w, path)) = &mut walls_writer {
+        w.write_record(wall_row(&sim))
+            .map_err(|e| csv_error(path, e))?;
     }
     let bar = if options.progress {
         let bar = ProgressBar::new(steps);
@@ -406,12 +446,18 @@ where
     let started = Instant::now();
     let every = output.as_ref().map_or(u64::MAX, |o| o.every);
     let tick = (steps / 500).max(1);
-    let mut failed: Option<csv::Error> = None;
+    let mut failed: Option<(PathBuf, csv::Error)> = None;
     let record = Every::new(every, |s: &Simulation<C, B, I>| {
-        if let Some((w, _)) = &mut writer
+        if let Some((w, path)) = &mut writer
             && let Err(e) = w.serialize(energy_row(s))
         {
-            failed = Some(e);
+            failed = Some((path.clone(), e));
+            return Flow::Stop;
+        }
+        if let Some((w, path)) = &mut walls_writer
+            && let Err(e) = w.write_record(wall_row(s))
+        {
+            failed = Some((path.clone(), e));
             return Flow::Stop;
         }
         rows += 1;
@@ -424,11 +470,21 @@ where
     let taken = sim.run(steps, &mut (record, progress));
     bar.finish_and_clear();
     let taken = taken.map_err(|e| SceneError::simulation("the run", e))?;
+    if let Some((path, e)) = failed {
+        return Err(csv_error(&path, e));
+    }
+    let walls_csv = match walls_writer {
+        Some((mut w, path)) => {
+            w.flush().map_err(|source| SceneError::Io {
+                path: path.display().to_string(),
+                source,
+            })?;
+            Some(path)
+        }
+        None => None,
+    };
     let csv = match writer {
         Some((mut w, path)) => {
-            if let Some(e) = failed {
-                return Err(csv_error(&path, e));
-            }
             w.flush().map_err(|source| SceneError::Io {
                 path: path.display().to_string(),
                 source,
@@ -445,5 +501,6 @@ where
         energy: *sim.energy(),
         broken_bonds: sim.broken_bond_count(),
         csv,
+        walls_csv,
     }))
 }

@@ -527,6 +527,10 @@ pub struct OutputSpec {
     /// The energy CSV's file name in `dir` (default `energy.csv`).
     #[serde(default = "energy_csv")]
     pub energy_csv: String,
+    /// A CSV of every wall's displacement and the force of the particles on it, at the
+    /// same steps, in `dir` (e.g. `"walls.csv"`; default: not written).
+    #[serde(default)]
+    pub walls_csv: Option<String>,
 }
 
 fn one() -> f64 {

@@ -233,3 +233,44 @@ fn every_combination_of_laws_builds_and_steps() {
     }
     assert_eq!(models.len(), 48);
 }
+
+#[test]
+fn the_walls_csv_has_a_displacement_and_a_force_per_wall() {
+    let out = scratch("walls");
+    let text = SMALL.replace("energy_csv = \"ledger.csv\"", "walls_csv = \"walls.csv\"");
+    let report = SceneFile::parse(&text, None)
+        .unwrap()
+        .run(&RunOptions {
+            out: Some(out.clone()),
+            progress: false,
+            announce: false,
+        })
+        .unwrap();
+    assert_eq!(report.walls_csv, Some(out.join("walls.csv")));
+    let mut reader = csv::Reader::from_path(out.join("walls.csv")).unwrap();
+    let header: Vec<String> = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    assert_eq!(
+        header,
+        [
+            "step",
+            "time_s",
+            "wall0_dx_m",
+            "wall0_dy_m",
+            "wall0_fx_N",
+            "wall0_fy_N"
+        ]
+    );
+    assert_eq!(reader.records().count(), 3);
+    // Without walls the key is refused.
+    let text = text.replace(
+        "[[walls]]\nhalf_plane = { point = [0.0, -0.001], normal = [0.0, 1.0] }\n",
+        "",
+    );
+    let e = SceneFile::parse(&text, None).unwrap().check().unwrap_err();
+    assert_eq!(e.key(), Some("output.walls_csv"), "{e}");
+}
