@@ -11,6 +11,8 @@
 //!   --speed V       speed of each platen in m/s (default 0.1)
 //!   --strain E      stop at this axial strain (default 0.04, past the peak near 2.4 %)
 //!   --seed N        lattice seed (default 2024)
+//!   --gear          the paper's integrator, Gear's predictor–corrector (`GearPc5Damped`),
+//!                   instead of velocity Verlet, at the same Δt
 //!   --out DIR       output folder (default out/biaxial)
 //! ```
 //!
@@ -38,10 +40,12 @@
 //! stages and at the end, the horizontal strain ⟨ε₁₁⟩ over RVE5 around every base particle
 //! is drawn as a colour map (Fig. 21): `strain_xx_stage{1,2,3}.svg`, `strain_xx_final.svg`.
 //!
-//! The integrator is velocity Verlet: with γ_n = 1e5 1/s, a particle with six contacts
-//! feels a damping rate of about 3γ_n/2, which at Δt = 1e-6 s is beyond the stability
-//! limit of the Gear predictor–corrector for strong damping (ζωΔt ≈ 0.08, see the
-//! `dem-integrate` docs): the Gear run blows up within a millisecond.
+//! The integrator is velocity Verlet, or with `--gear` the paper's Gear predictor–corrector
+//! in the form that is stable with strong damping (`GearPc5Damped`: the force pass sees the
+//! Euler velocity v + aΔt). With γ_n = 1e5 1/s a particle with six contacts feels a damping
+//! rate of about 3γ_n, which at Δt = 1e-6 s is beyond the limit of the textbook corrector
+//! (`GearPc5`, γΔt ≤ 0.163; see the `dem-integrate` docs): that one blows up within a
+//! millisecond. Both give the same curve to three or four digits (`docs/biaxial.md`).
 
 mod common;
 
