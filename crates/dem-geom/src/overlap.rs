@@ -1061,7 +1061,7 @@ const CACHE_LINES: usize = 8;
 /// boundary. `Default` means "nothing known" (the first call, or the pair was apart).
 ///
 /// Read through serde, a cache is checked: at most 8 lines, each naming an edge index below
-/// [`MAX_VERTICES`](crate::MAX_VERTICES) (a saved one from a damaged file must not send the
+/// [`MAX_VERTICES`] (a saved one from a damaged file must not send the
 /// warm start out of its arrays).
 ///
 /// ```
