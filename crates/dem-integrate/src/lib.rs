@@ -84,11 +84,10 @@
 //!
 //! Measured on a settled pile of 2500 random polygons with the paper's material
 //! (`examples/stability_table.rs`, table in `docs/stability.md`): with
-//! γₙ = 10⁵ 1/s, [`GearPc5`]'s step estimate is 5.1·10⁻⁷ s and the pile fails
-//! at 0.9 of it with eq. 7 (the energy ledger sees energy appear from 0.8 on) and
-//! at 1.1 with eq. 5, so the paper's step, twice the estimate, is out of reach;
-//! [`GearPc5Damped`]'s estimate is 1.7·10⁻⁶ s (eq. 7) to
-//! 2.2·10⁻⁶ s (eq. 5), the pile is stable to 2.25–2.75 times it, and the paper's
+//! γₙ = 10⁵ 1/s, [`GearPc5`]'s step estimate is 2.4·10⁻⁷ s and the pile fails
+//! at 2.0 (eq. 7) and 1.62 (eq. 5) times it, so the paper's step, 4.1 times the
+//! estimate, is out of reach; [`GearPc5Damped`]'s estimate is 1.2·10⁻⁶ s (eq. 7) to
+//! 1.5·10⁻⁶ s (eq. 5), the pile is stable to 3 times it, and the paper's
 //! Δt = 10⁻⁶ s is inside.
 //!
 //! # When to use
