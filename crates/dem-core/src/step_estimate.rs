@@ -125,9 +125,9 @@ pub enum ModeSource {
 ///     builder = builder.wall(Wall::half_plane(-0.0051 * n, n).unwrap());
 /// }
 /// let e = builder.build().unwrap().stable_dt();
-/// // In a box it may touch four walls: four face contacts of k = E·b² = 1e6 N/m on a
-/// // 0.1 kg square, ω² = 4·k/m per axis.
-/// assert!((e.omega - (4.0 * 1e6 / 0.1f64).sqrt()).abs() < 1e-3 * e.omega);
+/// // In a box it may touch four walls: face contacts of k = E·b² = 1e6 N/m on a 0.1 kg
+/// // square, two of them along each axis: ω² = 2·k/m.
+/// assert!((e.omega - (2.0 * 1e6 / 0.1f64).sqrt()).abs() < 1e-3 * e.omega);
 /// assert_eq!(e.dt, 2.0 / e.omega); // Verlet, undamped
 /// assert_eq!(e.motion, ModeMotion::Translation);
 /// ```
