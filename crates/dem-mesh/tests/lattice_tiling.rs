@@ -30,9 +30,20 @@ fn assert_cells_valid(s: &Specimen, outline: &Outline, spacing: f64, what: &str)
         let v = verts(c);
         let n = v.len();
         assert!(n >= 3, "{what}: cell {i}");
+        // Strictly convex up to the round-off of the coordinates: a turn is the cross
+        // product of two edges, each known to within 2ε·|x| per end, so its error is
+        // below 4ε·|x|·(|a| + |b|). (A cell can carry an edge far shorter than the
+        // spacing — 8e-7 of it was seen — whose direction is round-off; a reflex vertex
+        // turns by far more.)
+        let scale = v.iter().map(|p| p.abs().max_element()).fold(0.0, f64::max);
         for k in 0..n {
-            let turn = cross(v[(k + 1) % n] - v[k], v[(k + 2) % n] - v[(k + 1) % n]);
-            assert!(turn > 0.0, "{what}: cell {i} not strictly convex at {k}");
+            let (a, b) = (v[(k + 1) % n] - v[k], v[(k + 2) % n] - v[(k + 1) % n]);
+            let turn = cross(a, b);
+            let roundoff = 4.0 * f64::EPSILON * scale * (a.length() + b.length());
+            assert!(
+                turn > -roundoff,
+                "{what}: cell {i} not convex at {k}: turn {turn:e}"
+            );
         }
         for p in &v {
             assert!(
@@ -276,5 +287,33 @@ proptest! {
             prop_assert!((a - outline.area()).abs() <= 1e-10 * outline.area());
             assert_cells_valid(&s, &outline, spacing, "proptest");
         }
+    }
+}
+
+/// The case that once failed the strict check: an L-shape whose clipping leaves a cell
+/// with an edge of 8e-7 of the spacing; convex up to round-off, and tiling.
+#[test]
+fn a_cell_with_a_sliver_edge_is_convex_up_to_round_off() {
+    use dem_mesh::Quadrant;
+    let (w, h, cx, cy) = (
+        0.118_291_070_404_106_04,
+        0.045_930_158_647_651_945,
+        0.2,
+        0.384_774_524_149_695_26,
+    );
+    let min = DVec2::new(-0.3, 0.7);
+    let max = min + DVec2::new(w, h);
+    let corner = min + DVec2::new(cx * w, cy * h);
+    let spacing = 0.006_885_722_922_275_848;
+    for outline in [
+        Outline::rectangle(min, max).unwrap(),
+        Outline::l_shape(min, max, corner, Quadrant::UpperLeft).unwrap(),
+    ] {
+        let s = RandomLattice::new(spacing, 0.482_326_878_826_207_8, 17_520_597_572_620_550_794)
+            .unwrap()
+            .build(&outline)
+            .unwrap();
+        assert!((total_area(&s) - outline.area()).abs() <= 1e-10 * outline.area());
+        assert_cells_valid(&s, &outline, spacing, "sliver");
     }
 }
