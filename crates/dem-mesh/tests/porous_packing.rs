@@ -115,3 +115,57 @@ fn bad_porosities_are_rejected() {
         assert!(porous(&dense, &p).is_err(), "{p:?}");
     }
 }
+
+/// The covered fraction of a porous packing is what the porous biaxial example sizes its
+/// pouring column by: with k uniform in [a, b] and drawn independently of the cell, the
+/// shrunk area Σ k²·A over the dense area Σ A has the mean E[k²] = (a² + ab + b²)/3 and the
+/// standard deviation sd(k²)·√(Σ A²)/Σ A, sd(k²)² = E[k⁴] − E[k²]², E[k⁴] = (b⁵ − a⁵)/(5(b − a)).
+/// The mean of k itself is (a + b)/2 with the standard deviation (b − a)/√(12 n). Both are
+/// checked within four standard deviations (a false alarm once in ~16 000 seeds; the seeds
+/// are fixed, so the test is deterministic), for both readings of the paper's 30–60 %.
+#[test]
+fn covered_fraction_is_the_mean_square_scale() {
+    let o = Outline::rectangle(DVec2::ZERO, DVec2::new(0.4, 0.4)).unwrap();
+    let dense = RandomLattice::new(0.01, 1.0, 21)
+        .unwrap()
+        .build(&o)
+        .unwrap();
+    let areas: Vec<f64> = dense.cells().iter().map(|c| c.polygon.area()).collect();
+    let total: f64 = areas.iter().sum();
+    let squares: f64 = areas.iter().map(|a| a * a).sum();
+    let n = areas.len() as f64;
+    assert!(n > 1500.0);
+    for porosity in [
+        Porosity::paper(31),
+        Porosity::new(0.3, 0.6, 0.5, 32).unwrap(),
+    ] {
+        let (a, b) = (porosity.min_scale, porosity.max_scale);
+        let p = porous(&dense, &porosity).unwrap();
+        let mean_k2 = (a * a + a * b + b * b) / 3.0;
+        let mean_k4 = (b.powi(5) - a.powi(5)) / (5.0 * (b - a));
+        let sd = (mean_k4 - mean_k2 * mean_k2).sqrt() * squares.sqrt() / total;
+        let covered = p.specimen.total_area() / total;
+        assert!(
+            (covered - mean_k2).abs() < 4.0 * sd,
+            "covered {covered}, expected {mean_k2} ± {sd}"
+        );
+        let mean_k = p.scales.iter().sum::<f64>() / n;
+        let sd_k = (b - a) / (12.0 * n).sqrt();
+        assert!(
+            (mean_k - 0.5 * (a + b)).abs() < 4.0 * sd_k,
+            "mean k {mean_k}, expected {} ± {sd_k}",
+            0.5 * (a + b)
+        );
+    }
+}
+
+/// The same seed gives the same packing, another seed another one.
+#[test]
+fn the_seed_decides_the_draws() {
+    let dense = dense();
+    let a = porous(&dense, &Porosity::paper(9)).unwrap();
+    let b = porous(&dense, &Porosity::paper(9)).unwrap();
+    let c = porous(&dense, &Porosity::paper(10)).unwrap();
+    assert_eq!(a, b);
+    assert!(a.scales.iter().zip(&c.scales).all(|(x, y)| x != y));
+}
