@@ -4,9 +4,9 @@
 //!
 //! ```text
 //! cargo run --release --example porous_biaxial [-- options]
-//!   --paper         the paper's specimen, 40 cm × 64 cm (~2000 particles, about half an
-//!                   hour on 2 cores); the default is 20 cm × 32 cm (~500 particles,
-//!                   a few minutes)
+//!   --paper         the paper's specimen, 40 cm × 64 cm (~2000 particles, four to five
+//!                   times the default's time); the default is 20 cm × 32 cm (540
+//!                   particles, about 6 minutes on 2 idle cores, 12 while others run)
 //!   --width W       specimen width in m (default 0.20)
 //!   --height H      specimen height in m after the cut (default 0.32)
 //!   --spacing S     spacing of the dense lattice before shrinking, in m (default 0.0184:
@@ -29,26 +29,30 @@
 //! the specimen's height; (2) every cell shrunk about its centroid by a linear factor k
 //! uniform in [0.4, 0.7] and rotated by a uniform random angle, staying inside its own cell
 //! (`dem_mesh::porous` with `Porosity::paper`); (3) poured into a box under gravity
-//! (g = 9.81 m/s²) until at rest; (4) cut at the specimen's height: particles wholly
+//! (g = 9.81 m/s²) at Δt = 2e-6 s until at rest, or at the latest 0.4 s after the top of
+//! the column would have landed in free fall (without friction the pack creeps for long
+//! at mm/s); the velocities are then set to zero; (4) cut at the specimen's height: particles wholly
 //! above the line are removed, those that cross it are clipped to the part below, so the
 //! top is smooth (a clipped part smaller than a fifth of its particle is removed too).
 //!
-//! **Test**: the data of Section 5.5 for the deposition and the test alike — eq. 5 with
+//! **Test**: the data of Section 5.5 for the pouring and the test alike — eq. 5 with
 //! E_n = 1e9 Pa (100 kN/cm²) and γ_n = 1e5 1/s, eq. 8 with μ_t = γ_t = 0, ρ = 5000 kg/m³,
-//! Δt = 1e-6 s, unit thickness — and the loading of `examples/biaxial.rs`: 40 ms of
+//! Δt = 1e-6 s for the test, unit thickness — and the loading of `examples/biaxial.rs`: 40 ms of
 //! consolidation with all four platens servo-controlled at q = 1e7 Pa, then the top and
 //! bottom platens driven together (speed ramped up over 2 ms) while the side platens keep
 //! q. Velocity Verlet; the builder checks Δt against its step estimate, which is printed.
 //!
 //! **Output** (`out/porous_biaxial/`): `load_displacement.csv` (strain, σ₁/q, lateral and
-//! volumetric strain, the area fraction of the box between the platens, side pressure),
-//! `load_displacement.svg` (beside the dense test's curve), `volume.svg` (the
-//! volumetric strain, beside the dense test's), `fields.csv` (per RVE5 base
-//! particle: position, local area fraction at the start and the end of the compression,
-//! volumetric strain tr⟨ε⟩ of eq. 22), and the pictures: `packing_{dense,shrunk,deposited,
-//! cut}.svg` (Fig. 18's four stages), `area_fraction_{start,end}.svg`,
-//! `volumetric_strain.svg`, `zone_{start,end}.svg` (the densified zone, dark grey, over
-//! the whole specimen) and `zoom_{start,end}.svg` (the zoom of Fig. 19).
+//! volumetric strain, the area fraction of the box between the platens, plain and with
+//! the overlaps counted once, side pressure), `load_displacement.svg` (beside the dense
+//! test's curve), `volume.svg` (the volumetric strain, beside the dense test's),
+//! `fields.csv` (per RVE5 base particle: position initially and at the end, local area
+//! fraction initially, after the consolidation and at the end, volumetric strain tr⟨ε⟩ of
+//! eq. 22 since the cut and over the compression), and the pictures:
+//! `packing_{dense,shrunk,deposited,cut}.svg` (Fig. 18's four stages),
+//! `area_fraction_{initial,start,end}.svg`, `volumetric_strain.svg` (since the cut),
+//! `volumetric_strain_compression.svg`, `zone_{initial,end}.svg` (the densified zone, dark
+//! grey, over the whole specimen) and `zoom_{initial,end}.svg` (the zoom of Fig. 19).
 
 mod common;
 
