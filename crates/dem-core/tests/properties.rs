@@ -476,9 +476,6 @@ proptest! {
     /// A vertex of B turned through a vertex of A: at θ₀ vertex m of B lies exactly on
     /// vertex k of A (offset by `offset`, a fraction of the size, to also pass near it).
     #[test]
-    #[ignore = "defect: dem-geom `overlap` gives a wrong area when a vertex of B lies exactly \
-                on a vertex of A (about 1 case in 1000 here); see \
-                `overlap_with_a_vertex_exactly_on_a_vertex_matches_a_clipper`"]
     fn overlap_is_continuous_through_vertex_on_vertex(
         seed in any::<u64>(),
         k in 0..8usize,
@@ -659,14 +656,14 @@ fn shoelace(v: &[DVec2]) -> f64 {
         / 2.0
 }
 
-/// The minimal reproducer of the defect the vertex-on-vertex sweep found: two random
-/// polygons of unit size (seed 8741296402595277087), vertex 0 of B placed exactly on
-/// vertex 6 of A at θ₀ = 5.444529224608944. One step of 1e-12 rad to either side the area
-/// is 0.0185652007… (as a Sutherland–Hodgman clip finds); at θ₀ itself `overlap` reports
-/// 0.0287998… with 4 crossings instead of 2: 55 % too much, a jump of 1e-2 where the
-/// Lipschitz bound allows 1e-12·P_B·R_B ≈ 5e-12.
+/// The case the vertex-on-vertex sweep found: two random polygons of unit size (seed
+/// 8741296402595277087), vertex 0 of B placed exactly on vertex 6 of A at
+/// θ₀ = 5.444529224608944. One step of 1e-12 rad to either side the area is 0.0185652007…
+/// (as a Sutherland–Hodgman clip finds); at θ₀ itself `overlap` used to report 0.0287998…
+/// (the half-plane intersection dropped an edge of A through the shared point; fixed in
+/// dem-geom, whose own test `a_vertex_exactly_on_a_vertex_keeps_every_bounding_edge`
+/// holds these coordinates).
 #[test]
-#[ignore = "defect: dem-geom `overlap` is wrong (55 % too large) with a vertex exactly on a vertex"]
 fn overlap_with_a_vertex_exactly_on_a_vertex_matches_a_clipper() {
     let mut rng = ChaCha8Rng::seed_from_u64(8741296402595277087);
     let a = random_polygon(&mut rng, 1.0);

@@ -15,7 +15,12 @@
 //! 2. **Half-plane intersection.** The cutting edges of both polygons are merged by angle and
 //!    intersected with the incremental deque algorithm; exactly parallel edges of A and B
 //!    that point the same way keep the tighter one, or become one edge on *both* boundaries
-//!    ([`EdgeOrigin::Both`]) when they coincide.
+//!    ([`EdgeOrigin::Both`]) when they coincide. A line leaves the front of the deque only
+//!    when the new line has turned by more than half a turn from the line after it (in
+//!    exact arithmetic the front vertex cannot be cut off otherwise): where several edge
+//!    lines pass through one point (a vertex exactly on a vertex), round-off may put the
+//!    same point outside the new line as the front vertex and inside it as the back vertex,
+//!    and a test on the vertex alone would drop a line that still bounds `O` elsewhere.
 //! 3. **Summary.** One pass over the edges of `O` gives A₀, the centroid, and the contact
 //!    line vector below.
 //!
@@ -715,7 +720,17 @@ impl<const N: usize> HalfPlanes<N> {
             }
             self.len -= 1;
         }
-        while self.len >= 2 && l.outside(self.vtx[self.head + 1]) {
+        // The front is cut off only when the new line has turned by more than half a turn
+        // from the second line: otherwise the chain's distance inside the new line falls
+        // from the front to the back, and the back vertex, inside, puts the front inside
+        // too. Tested on the vertex alone, a front vertex that round-off puts outside
+        // while the back one, the same point, is inside (several edges through one
+        // point: a vertex exactly on a vertex) would drop a line that still bounds the
+        // overlap elsewhere.
+        while self.len >= 2
+            && l.outside(self.vtx[self.head + 1])
+            && cross(self.line_at(self.head + 1).d, l.d) < 0.0
+        {
             if facing_without_room(self.line_at(self.head), &l, coincident) {
                 return false;
             }

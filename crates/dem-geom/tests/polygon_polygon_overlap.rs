@@ -5,7 +5,8 @@ mod common;
 
 use common::*;
 use dem_geom::{
-    ConvexPolygon, EdgeOrigin, Overlap, OverlapPolygon, Pose, glam::DVec2, overlap, overlap_polygon,
+    ConvexPolygon, EdgeOrigin, Overlap, OverlapCache, OverlapPolygon, Pose, glam::DVec2, overlap,
+    overlap_polygon, overlap_relative, overlap_relative_cached,
 };
 use proptest::prelude::*;
 
@@ -103,6 +104,19 @@ proptest! {
         // Regular 32-gons: many nearly parallel edges at once.
         let r = ConvexPolygon::regular(32, 1.0).unwrap();
         check_against_reference(&r, &Pose::default(), &r, &Pose::new(pb.position, tiny));
+    }
+
+    /// Vertex k of B placed on vertex j of A (to the round-off of the placement), at any
+    /// angle: several edge lines through one point of the overlap's boundary.
+    #[test]
+    fn vertex_exactly_on_vertex_matches_reference(
+        a in prop_oneof![convex_polygon(), large_polygon()],
+        b in prop_oneof![convex_polygon(), large_polygon(), regular_polygon()],
+        j in 0..32usize, k in 0..32usize, angle in -3.2f64..3.2,
+    ) {
+        let (va, vb) = (a.vertices()[j % a.vertex_count()], b.vertices()[k % b.vertex_count()]);
+        let pb = Pose::new(va - DVec2::from_angle(angle).rotate(vb), angle);
+        check_against_reference(&a, &Pose::default(), &b, &pb);
     }
 
     #[test]
@@ -288,6 +302,60 @@ fn containment_uses_the_fallback_normal() {
     // Identical polygons at one place.
     let o = overlap(&big, &Pose::default(), &big, &Pose::default()).unwrap();
     assert!(finite(&o) && (o.area - big.area()).abs() <= 1e-14);
+}
+
+/// The pair on which the half-plane intersection used to lose an edge: vertex 0 of B lies
+/// on vertex 6 of A (to round-off), so four edge lines (A's edges 5 and 6, B's edges 4
+/// and 0) pass through one point. Round-off put that point outside B's edge 0 when it was
+/// the deque's front vertex but inside when it was the back vertex, and A's edge 5, which
+/// bounds the overlap down to A's vertex 5, was popped from the front: the area came out
+/// 0.0288 instead of 0.0186. Coordinates as the hot path sees them (B turned by
+/// θ = 5.444529224608944 rad; found by the vertex-on-vertex sweep of
+/// `dem-core/tests/properties.rs`).
+#[test]
+fn a_vertex_exactly_on_a_vertex_keeps_every_bounding_edge() {
+    let a = points(&[
+        (-0.02737897536647115, 1.111179802138771),
+        (-0.5641613315475383, 0.4724734180518174),
+        (-0.6345786077582779, 0.18504522758085196),
+        (-0.6588878833757565, -0.06731264171578344),
+        (-0.6268779723588562, -0.5007130132199105),
+        (0.8011132666475898, -0.7932496267232996),
+        (0.8493364273828387, -0.6424491365207989),
+    ]);
+    let b = points(&[
+        (-0.04797228273428483, 0.9117340417409727),
+        (-0.18565398423944363, 0.9024538450105102),
+        (-0.6298456701352271, -0.16991894771070232),
+        (-0.6265829559167333, -0.17750214646574344),
+        (0.7455935262153623, -0.8614423471133351),
+    ]);
+    let offset = DVec2::new(0.8973087101171235, -1.5541831782617717);
+    let wb: Vec<DVec2> = b.iter().map(|v| *v + offset).collect();
+    assert!((wb[0] - a[6]).length() <= 2.0 * f64::EPSILON);
+    let (area, s) = reference_overlap(&a, &wb);
+    let mut out = Vec::new();
+    parry2d_f64::transformation::convex_polygons_intersection_points(&a, &wb, &mut out);
+    let parry = shoelace(&out);
+    // Both references agree (0.018565…), to round-off of unit-sized coordinates.
+    assert!((area - 0.0185652007191).abs() < 1e-12 && (parry - area).abs() < 1e-14);
+    for o in [
+        overlap_relative(&a, &b, offset).unwrap(),
+        // The warm start falls back to the same computation for a new pair.
+        overlap_relative_cached(&a, &b, offset, &mut OverlapCache::default()).unwrap(),
+        // And the pair seen from B.
+        overlap_relative(&b, &a, -offset).unwrap(),
+    ] {
+        assert!(
+            (o.area - area).abs() <= 1e-15,
+            "area {:e} vs {area:e}",
+            o.area
+        );
+        assert!(finite(&o));
+    }
+    // The contact line vector too: the edge of A through the shared point has no length.
+    let o = overlap_relative(&a, &b, offset).unwrap();
+    assert!((o.normal * o.contact_line_length - s).length() <= 1e-14);
 }
 
 #[test]
