@@ -298,7 +298,7 @@ fn run(o: &Options) -> Result<(), DemError> {
 /// The limits, each a pure number (see the module docs), and why:
 /// * no energy from nowhere: the ledger's residual stays below 10⁻⁹ Σ M g d. At rest the
 ///   balance changes only by round-off of its terms (of order Σ M g h, some ten Σ M g d),
-///   ~10⁻¹⁵ relative per step; the full run measured 10⁻¹² for the pack and 10⁻¹⁰ for the
+///   ~10⁻¹⁵ relative per step; 10⁴ steps measured 10⁻¹² for the pack and 3·10⁻¹⁰ for the
 ///   lattices, whose bonds carry the weight;
 /// * no creep of the pack: no particle moves by more than 10⁻³ of its size in the rest
 ///   phase (the end of the settling moved them by 2·10⁻⁴); creep at that rate would move
