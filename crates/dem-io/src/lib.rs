@@ -1,17 +1,33 @@
 //! # dem-io: files of the polygonal DEM workspace
 //!
 //! ## Overview
-//! Checkpoints: the whole state of a [`Simulation`] in a versioned, checksummed binary
-//! file, written atomically, read back through the checks of
-//! [`Simulation::from_checkpoint`]. A run stopped at step k and resumed from its file gives
-//! the same bits at step n as a run that never stopped. The library crates stay free of
-//! I/O: `dem-core` makes the state a serializable [`Checkpoint`]; this crate owns the file.
+//! The files of a run, so that the library crates stay free of I/O:
+//!
+//! * **Checkpoints**: the whole state of a [`Simulation`] in a versioned, checksummed
+//!   binary file, written atomically, read back through the checks of
+//!   [`Simulation::from_checkpoint`]. A run stopped at step k and resumed from its file
+//!   gives the same bits at step n as a run that never stopped. `dem-core` makes the state
+//!   a serializable [`Checkpoint`]; this crate owns the file ([`save_checkpoint`],
+//!   [`load_checkpoint`]; the layout below).
+//! * **VTK XML for ParaView** ([`vtk`]): particles as polygons, bonds and walls as lines,
+//!   with their fields, a `.vtu` file each per frame and a `.pvd` series that ParaView
+//!   opens as one time series; as functions ([`vtk::write_particles`], …) and as the
+//!   observer [`VtkSeries`].
+//! * **CSV time series** ([`timeseries`]): the energy ledger, the walls' positions and
+//!   forces, the counts of contacts and bonds, a row every n steps, the columns named
+//!   with their units; the observer [`CsvSeries`].
+//!
+//! The observers write at the steps that are multiples of their interval, counted from
+//! the start of the run, and can continue the files of a run resumed from a checkpoint
+//! ([`VtkSeries::continuing`], [`CsvSeries::continuing`]): a stopped and resumed run
+//! leaves the same files as one that never stopped.
 //!
 //! ## When to use
-//! To stop a long run and resume it later (a job that hits its time limit, a machine
-//! that is needed back), to keep the state of a run at a moment worth returning to (the
-//! specimen settled under its confining pressure, before loading), or to branch a run from
-//! a saved state (in memory, [`Simulation`] is `Clone` for that).
+//! Checkpoints: to stop a long run and resume it later (a job that hits its time limit, a
+//! machine that is needed back), to keep the state of a run at a moment worth returning
+//! to (the specimen settled under its confining pressure, before loading), or to branch a
+//! run from a saved state (in memory, [`Simulation`] is `Clone` for that). VTK: to look
+//! at a run. CSV: to plot and analyse it.
 //!
 //! ## Basic usage
 //! ```
@@ -42,7 +58,7 @@
 //! assert_eq!(resumed.energy(), sim.energy());
 //! ```
 //!
-//! ## The file
+//! ## The checkpoint file
 //! | bytes | content |
 //! | --- | --- |
 //! | 8 | the magic number [`MAGIC`], `DEM-CKPT` |
@@ -66,15 +82,18 @@
 //! and the state itself ([`CheckpointError::Invalid`], with the [`DemError`] that names
 //! what is wrong). A damaged file never loads silently, and never panics.
 //!
-//! ## Writing
+//! ## Writing a checkpoint
 //! [`save_checkpoint`] writes a temporary file in the same directory, flushes it to disk
 //! (`fsync`), renames it over the target and flushes the directory: a crash leaves either
 //! the old file or the new one, never half of one. [`to_bytes`] and [`from_bytes`] do the
 //! same in memory, for a caller with storage of its own.
 
-use std::io::Write;
+mod atomic;
+mod error;
+pub mod timeseries;
+pub mod vtk;
+
 use std::path::Path;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use dem_core::cohesion::CohesionModel;
 use dem_core::contact::ContactLaw;
@@ -82,6 +101,10 @@ use dem_core::integrate::Integrator;
 use dem_core::{Checkpoint, DemError, Simulation};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+
+pub use error::OutputError;
+pub use timeseries::{CsvSeries, Row};
+pub use vtk::{Reference, VtkSeries};
 
 /// The first eight bytes of every checkpoint file.
 ///
@@ -190,7 +213,7 @@ fn type_names<C, B, I>() -> [String; 3] {
     ]
 }
 
-/// The checkpoint file of `sim` as bytes (see the [crate docs](crate#the-file) for the
+/// The checkpoint file of `sim` as bytes (see the [crate docs](crate#the-checkpoint-file) for the
 /// layout).
 ///
 /// ```
@@ -288,7 +311,7 @@ fn open(bytes: &[u8]) -> Result<(CheckpointInfo, &[u8]), CheckpointError> {
 }
 
 /// The simulation saved in the checkpoint file `bytes`, checked (see the
-/// [crate docs](crate#the-file) for the checks and their errors).
+/// [crate docs](crate#the-checkpoint-file) for the checks and their errors).
 ///
 /// ```
 /// use dem_core::prelude::*;
@@ -356,7 +379,7 @@ where
     Checkpoint<C, B, I>: Serialize,
 {
     let bytes = to_bytes(sim)?;
-    write_atomically(path.as_ref(), &bytes)?;
+    atomic::write_atomically(path.as_ref(), &bytes)?;
     Ok(())
 }
 
@@ -379,45 +402,4 @@ where
     Checkpoint<C, B, I>: DeserializeOwned,
 {
     from_bytes(&std::fs::read(path)?)
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same directory: write, fsync,
-/// rename, fsync the directory. The temporary file is removed on failure.
-fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    /// Tells apart the temporary files of saves running at once in one process.
-    static SAVES: AtomicU64 = AtomicU64::new(0);
-    let name = path.file_name().ok_or_else(|| {
-        std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "a checkpoint path must name a file",
-        )
-    })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let tmp = dir.join(format!(
-        ".{}.{}-{}.tmp",
-        name.to_string_lossy(),
-        std::process::id(),
-        SAVES.fetch_add(1, Ordering::Relaxed)
-    ));
-    let written = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        drop(file);
-        std::fs::rename(&tmp, path)
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-        return written;
-    }
-    // The rename is durable once the directory is flushed; some file systems cannot flush
-    // a directory, and the file itself is already safe.
-    #[cfg(unix)]
-    if let Ok(d) = std::fs::File::open(dir) {
-        let _ = d.sync_all();
-    }
-    Ok(())
 }
