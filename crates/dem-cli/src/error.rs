@@ -56,13 +56,26 @@ pub enum SceneError {
         /// The error.
         source: std::io::Error,
     },
-    /// The energy CSV could not be written.
+    /// An output file (the CSV time series, the VTK series) could not be written or
+    /// continued; the message names the file.
+    #[error(transparent)]
+    Output(#[from] dem_io::OutputError),
+    /// A checkpoint could not be written or read.
     #[error("{path}: {source}")]
-    Csv {
-        /// The file.
+    Checkpoint {
+        /// The checkpoint file.
         path: String,
         /// The error.
-        source: csv::Error,
+        source: dem_io::CheckpointError,
+    },
+    /// `dem resume` was given a checkpoint without the run file `dem run` writes beside
+    /// it, or a run file it cannot read.
+    #[error("{path}: {reason}")]
+    Resume {
+        /// The run file.
+        path: String,
+        /// What is wrong.
+        reason: String,
     },
 }
 

@@ -11,7 +11,16 @@
 //! dem check scenes/settle.toml     # read, validate, build; print the step estimate
 //! dem run scenes/settle.toml       # ... and run, with a progress bar and the energy ledger
 //! dem run                          # the embedded default scene
+//! dem resume out/settle/checkpoint.ckpt   # continue a run from its checkpoint
 //! ```
+//!
+//! `[output]` asks for a CSV time series (`csv_every`), a VTK series for ParaView
+//! (`vtk_every`) and checkpoints (`checkpoint_every`), all written by `dem-io`. Beside a
+//! checkpoint, `dem run` writes a run file ([`run_file`]: the scene's text and the run's
+//! length); [`SceneFile::resume`] (`dem resume`) reads it, builds the scene again through
+//! the same `match` per choice to get the generic types, loads the checkpoint as them and
+//! runs on to the end, continuing the CSV and VTK files: a stopped and resumed run ends
+//! with the same bits and the same files as one that never stopped.
 //!
 //! This library part holds the scene model ([`scene`]), its checks and the runner, so
 //! that they can be tested and used from Rust as well:
@@ -182,18 +191,121 @@ impl SceneFile {
         Path::new("out").join(stem)
     }
 
+    /// Continues the run saved in `checkpoint` (`dem resume`): reads the run file beside
+    /// it (see [`run_file`]: the scene's text and the run's length), builds the scene
+    /// again for its types and its reference state, loads the checkpoint as that
+    /// simulation and runs it to the end, continuing the CSV and VTK series in the
+    /// checkpoint's folder. `steps` changes the run's length (in steps from the start of
+    /// the run, not from the checkpoint).
+    ///
+    /// ```
+    /// let e = dem_cli::SceneFile::resume("no/such/checkpoint.ckpt", None, &Default::default())
+    ///     .unwrap_err();
+    /// assert!(e.to_string().starts_with("no/such/checkpoint.toml: "), "{e}");
+    /// ```
+    pub fn resume(
+        checkpoint: impl AsRef<Path>,
+        steps: Option<u64>,
+        options: &RunOptions,
+    ) -> Result<RunReport, SceneError> {
+        let checkpoint = checkpoint.as_ref();
+        let run = RunFile::read(checkpoint)?;
+        let mut file =
+            Self::parse(&run.scene, run.scene_path.as_deref().map(Path::new)).map_err(|e| {
+                SceneError::Resume {
+                    path: run_file(checkpoint).display().to_string(),
+                    reason: format!("its scene does not read: {e}"),
+                }
+            })?;
+        file = file.with_steps(steps.unwrap_or(run.steps));
+        let job = Job::Resume {
+            checkpoint: checkpoint.to_path_buf(),
+            options: options.clone(),
+        };
+        match file.job(job)? {
+            Outcome::Ran(report) => Ok(report),
+            Outcome::Checked(_) => unreachable!("a resume job runs"),
+        }
+    }
+
     fn job(&self, job: Job) -> Result<Outcome, SceneError> {
-        let output = match (&job, &self.scene.output) {
-            (Job::Run(options), Some(o)) => Some(Output {
-                dir: self.output_dir(options),
-                every: o.every,
-                file: o.energy_csv.clone(),
-                walls_file: o.walls_csv.clone(),
+        let dir = match &job {
+            Job::Check => None,
+            Job::Run(options) => Some(self.output_dir(options)),
+            // A resumed run writes where its checkpoint is.
+            Job::Resume { checkpoint, .. } => Some(match checkpoint.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                _ => PathBuf::from("."),
+            }),
+        };
+        let output = match (dir, &self.scene.output) {
+            (Some(dir), Some(o)) => Some(Output {
+                dir,
+                csv: o.csv_every.map(|every| (every, o.energy_csv.clone())),
+                vtk_every: o.vtk_every,
+                checkpoint_every: o.checkpoint_every,
+                scene: self.text.clone(),
+                scene_path: self.path.as_ref().map(|p| p.display().to_string()),
             }),
             _ => None,
         };
         let located = |e: SceneError| e.located(&self.text);
         let prepared = prepare::prepare(&self.scene).map_err(located)?;
         runner::dispatch(prepared, output, job).map_err(located)
+    }
+}
+
+/// The run file beside a checkpoint: `checkpoint.toml` for `checkpoint.ckpt`. `dem run`
+/// writes it when the scene asks for checkpoints; `dem resume` reads it to know which
+/// scene (and so which laws) the checkpoint is of.
+///
+/// ```
+/// use std::path::Path;
+/// assert_eq!(dem_cli::run_file("out/a/checkpoint.ckpt"), Path::new("out/a/checkpoint.toml"));
+/// ```
+pub fn run_file(checkpoint: impl AsRef<Path>) -> PathBuf {
+    checkpoint.as_ref().with_extension("toml")
+}
+
+/// What `dem resume` needs besides the checkpoint: the scene's text as it was run and the
+/// run's length, in a TOML file of its own beside the checkpoint ([`run_file`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RunFile {
+    /// The run's length in steps (from its start).
+    pub steps: u64,
+    /// The scene file it was read from, if any (for messages only).
+    #[serde(default)]
+    pub scene_path: Option<String>,
+    /// The scene's text, verbatim.
+    pub scene: String,
+}
+
+impl RunFile {
+    /// Reads the run file of `checkpoint`.
+    pub(crate) fn read(checkpoint: &Path) -> Result<Self, SceneError> {
+        let path = run_file(checkpoint);
+        let text = std::fs::read_to_string(&path).map_err(|source| SceneError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        toml::from_str(&text).map_err(|e| SceneError::Resume {
+            path: path.display().to_string(),
+            reason: format!("not a run file of `dem run`: {e}"),
+        })
+    }
+
+    /// Writes the run file of `checkpoint`.
+    pub(crate) fn write(&self, checkpoint: &Path) -> Result<(), SceneError> {
+        let path = run_file(checkpoint);
+        let text = format!(
+            "# Written by `dem run`: the run that `dem resume {}` continues.\n{}",
+            checkpoint.display(),
+            toml::to_string(self).expect("a run file serializes")
+        );
+        std::fs::write(&path, text).map_err(|source| SceneError::Io {
+            path: path.display().to_string(),
+            source,
+        })
     }
 }

@@ -1,5 +1,5 @@
-//! `dem`: check and run TOML scene files of the polygonal DEM (see the `dem_cli` docs and
-//! `docs/scene-files.md`).
+//! `dem`: check, run and resume TOML scene files of the polygonal DEM (see the `dem_cli`
+//! docs and `docs/scene-files.md`).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use dem_cli::{RunOptions, SceneError, SceneFile};
 
-/// Check and run scene files of the polygonal discrete element method.
+/// Check, run and resume scene files of the polygonal discrete element method.
 #[derive(Debug, Parser)]
 #[command(name = "dem", version, about, long_about = None)]
 struct Cli {
@@ -26,6 +26,20 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Run this many steps instead of the scene's `run.steps` or `run.time`.
+        #[arg(long, value_name = "N")]
+        steps: Option<u64>,
+        /// Do not draw the progress bar.
+        #[arg(long)]
+        no_progress: bool,
+    },
+    /// Continue a run from its checkpoint (written by `dem run` with
+    /// `output.checkpoint_every`), to the end of the run, with the same output.
+    Resume {
+        /// The checkpoint file (`<output dir>/checkpoint.ckpt`; its scene is read from
+        /// `checkpoint.toml` beside it).
+        checkpoint: PathBuf,
+        /// Make the run this many steps long in all (counted from its start, not from the
+        /// checkpoint) instead of the scene's length.
         #[arg(long, value_name = "N")]
         steps: Option<u64>,
         /// Do not draw the progress bar.
@@ -87,6 +101,19 @@ fn main() -> ExitCode {
             println!("{report}");
             Ok(())
         }),
+        Command::Resume {
+            checkpoint,
+            steps,
+            no_progress,
+        } => {
+            let options = RunOptions {
+                out: None,
+                progress: !no_progress && std::io::stderr().is_terminal(),
+                announce: true,
+            };
+            println!("resuming {}", checkpoint.display());
+            SceneFile::resume(checkpoint, *steps, &options).map(|report| println!("{report}"))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

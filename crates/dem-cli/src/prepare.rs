@@ -127,24 +127,16 @@ pub(crate) fn prepare(s: &Scene) -> Result<Prepared, SceneError> {
         .collect::<Result<Vec<_>, _>>()?;
     let plate = s.plate.as_ref().map(plate).transpose()?;
     let (dt, fraction, length) = run(&s.run)?;
-    if let Some(o) = &s.output
-        && o.every == 0
-    {
-        return Err(SceneError::value(
-            "output.every",
-            Some(0.0),
-            "must be at least 1",
-        ));
-    }
-    if let Some(o) = &s.output
-        && o.walls_csv.is_some()
-        && s.walls.is_empty()
-    {
-        return Err(SceneError::value(
-            "output.walls_csv",
-            None,
-            "the scene has no walls",
-        ));
+    if let Some(o) = &s.output {
+        for (key, every) in [
+            ("output.csv_every", o.csv_every),
+            ("output.vtk_every", o.vtk_every),
+            ("output.checkpoint_every", o.checkpoint_every),
+        ] {
+            if every == Some(0) {
+                return Err(SceneError::value(key, Some(0.0), "must be at least 1"));
+            }
+        }
     }
     let (particles, specimen, specimen_key) = specimen(&s.specimen, density, thickness)?;
     if !matches!(cohesion, Cohesion::None) && specimen.is_none() {

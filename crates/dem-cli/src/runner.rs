@@ -12,12 +12,15 @@ use std::time::Instant;
 use dem_core::cohesion::CohesionModel;
 use dem_core::prelude::*;
 use dem_core::{SimulationBuilder, StepEstimate, bonds_from_adjacency};
+use dem_io::vtk::BondDamage;
+use dem_io::{CsvSeries, Reference, VtkSeries};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
+use serde::de::DeserializeOwned;
 
-use crate::SceneError;
 use crate::prepare::{Cohesion, Length, Normal, Prepared, Tangential};
 use crate::scene::IntegratorSpec;
+use crate::{RunFile, SceneError};
 
 /// What to do with the built simulation.
 #[derive(Clone, Debug)]
@@ -26,6 +29,48 @@ pub(crate) enum Job {
     Check,
     /// Run it.
     Run(RunOptions),
+    /// Load the checkpoint as the built simulation's types and run it on.
+    Resume {
+        checkpoint: PathBuf,
+        options: RunOptions,
+    },
+}
+
+/// A contact law a checkpoint can hold.
+pub(crate) trait SavedLaw:
+    ContactLaw<State: Serialize + DeserializeOwned> + Clone + Serialize + DeserializeOwned
+{
+}
+impl<T> SavedLaw for T where
+    T: ContactLaw<State: Serialize + DeserializeOwned> + Clone + Serialize + DeserializeOwned
+{
+}
+
+/// A cohesion model a checkpoint can hold, whose bonds report their damage to the VTK
+/// output.
+pub(crate) trait SavedModel:
+    CohesionModel<Bond: Serialize + DeserializeOwned + BondDamage>
+    + Clone
+    + Serialize
+    + DeserializeOwned
+{
+}
+impl<T> SavedModel for T where
+    T: CohesionModel<Bond: Serialize + DeserializeOwned + BondDamage>
+        + Clone
+        + Serialize
+        + DeserializeOwned
+{
+}
+
+/// An integrator a checkpoint can hold.
+pub(crate) trait SavedIntegrator:
+    Integrator<State: Serialize + DeserializeOwned> + Clone + Serialize + DeserializeOwned
+{
+}
+impl<T> SavedIntegrator for T where
+    T: Integrator<State: Serialize + DeserializeOwned> + Clone + Serialize + DeserializeOwned
+{
 }
 
 /// How `dem run` runs a scene.
@@ -93,15 +138,22 @@ pub struct RunReport {
     pub energy: EnergyLedger,
     /// Broken bonds at the end.
     pub broken_bonds: u64,
-    /// The energy CSV written, and its number of data rows.
+    /// The step the run was resumed at (`dem resume`), if it was.
+    pub resumed_at: Option<u64>,
+    /// The CSV time series written, and its number of data rows.
     pub csv: Option<(PathBuf, usize)>,
-    /// The walls' CSV written (same rows).
-    pub walls_csv: Option<PathBuf>,
+    /// The VTK series written (its `.pvd`), and its number of frames.
+    pub vtk: Option<(PathBuf, usize)>,
+    /// The checkpoint written last.
+    pub checkpoint: Option<PathBuf>,
 }
 
 impl std::fmt::Display for RunReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let e = &self.energy;
+        if let Some(k) = self.resumed_at {
+            write!(f, "resumed at step {k}: ")?;
+        }
         writeln!(
             f,
             "{} steps, t = {:.6} s, in {:.2} s ({:.0} steps/s)",
@@ -133,8 +185,20 @@ impl std::fmt::Display for RunReport {
         if let Some((path, rows)) = &self.csv {
             write!(f, "\nwrote {} ({rows} rows)", path.display())?;
         }
-        if let Some(path) = &self.walls_csv {
-            write!(f, "\nwrote {}", path.display())?;
+        if let Some((path, frames)) = &self.vtk {
+            write!(
+                f,
+                "\nwrote {} ({frames} frames; open it in ParaView)",
+                path.display()
+            )?;
+        }
+        if let Some(path) = &self.checkpoint {
+            write!(
+                f,
+                "\nwrote {} (`dem resume {}` continues the run)",
+                path.display(),
+                path.display()
+            )?;
         }
         Ok(())
     }
@@ -146,13 +210,22 @@ pub(crate) enum Outcome {
     Ran(RunReport),
 }
 
-/// Where the output goes.
+/// Where the output goes, and how often.
 pub(crate) struct Output {
     pub dir: PathBuf,
-    pub every: u64,
-    pub file: String,
-    pub walls_file: Option<String>,
+    /// Steps between rows of the CSV, and its file name in `dir`.
+    pub csv: Option<(u64, String)>,
+    pub vtk_every: Option<u64>,
+    pub checkpoint_every: Option<u64>,
+    /// The scene's text, for the run file beside the checkpoint.
+    pub scene: String,
+    pub scene_path: Option<String>,
 }
+
+/// The checkpoint's file name in the output folder.
+pub(crate) const CHECKPOINT_FILE: &str = "checkpoint.ckpt";
+/// The VTK series' folder in the output folder.
+pub(crate) const VTK_DIR: &str = "vtk";
 
 /// The scene's choices onto the library's types: the normal law.
 pub(crate) fn dispatch(
@@ -167,12 +240,15 @@ pub(crate) fn dispatch(
 }
 
 /// The tangential law.
-fn with_normal<N: NormalLaw + Clone>(
+fn with_normal<N>(
     n: N,
     p: Prepared,
     output: Option<Output>,
     job: Job,
-) -> Result<Outcome, SceneError> {
+) -> Result<Outcome, SceneError>
+where
+    N: NormalLaw<State: Serialize + DeserializeOwned> + Clone + Serialize + DeserializeOwned,
+{
     match p.tangential {
         Tangential::Frictionless => with_law(Composite::new(n, Frictionless), p, output, job),
         Tangential::CoulombSpring(t) => with_law(Composite::new(n, t), p, output, job),
@@ -181,7 +257,7 @@ fn with_normal<N: NormalLaw + Clone>(
 }
 
 /// The cohesion model and its bonds, from the specimen's adjacency.
-fn with_law<C: ContactLaw + Clone>(
+fn with_law<C: SavedLaw>(
     law: C,
     p: Prepared,
     output: Option<Output>,
@@ -214,17 +290,14 @@ fn bonds<B: CohesionModel>(model: &B, p: &Prepared) -> Result<dem_core::Bonds<B>
 }
 
 /// The integrator.
-fn with_cohesion<C: ContactLaw + Clone, B: CohesionModel + Clone>(
+fn with_cohesion<C: SavedLaw, B: SavedModel>(
     law: C,
     model: B,
     bonds: dem_core::Bonds<B>,
     p: Prepared,
     output: Option<Output>,
     job: Job,
-) -> Result<Outcome, SceneError>
-where
-    B::Bond: Clone,
-{
+) -> Result<Outcome, SceneError> {
     let mut builder = Simulation::builder(law)
         .particles(p.particles.iter().cloned())
         .gravity(p.gravity)
@@ -242,66 +315,6 @@ where
         IntegratorSpec::Gear => simulate(builder.integrator(GearPc5::default()), &p, output, job),
         IntegratorSpec::Verlet => simulate(builder.integrator(VelocityVerlet), &p, output, job),
     }
-}
-
-/// One row of the energy CSV.
-#[derive(Serialize)]
-struct EnergyRow {
-    step: u64,
-    time_s: f64,
-    #[serde(rename = "kinetic_J")]
-    kinetic: f64,
-    #[serde(rename = "elastic_J")]
-    elastic: f64,
-    #[serde(rename = "gravity_work_J")]
-    gravity_work: f64,
-    #[serde(rename = "driver_work_J")]
-    driver_work: f64,
-    #[serde(rename = "damping_dissipation_J")]
-    damping_dissipation: f64,
-    #[serde(rename = "friction_dissipation_J")]
-    friction_dissipation: f64,
-    #[serde(rename = "bond_dissipation_J")]
-    bond_dissipation: f64,
-    #[serde(rename = "balance_J")]
-    balance: f64,
-    contacts: usize,
-    bonds: usize,
-    broken_bonds: u64,
-}
-
-fn energy_row<C: ContactLaw, B: CohesionModel, I: Integrator>(
-    s: &Simulation<C, B, I>,
-) -> EnergyRow {
-    let e = s.energy();
-    EnergyRow {
-        step: s.step_count(),
-        time_s: s.time(),
-        kinetic: e.kinetic,
-        elastic: e.elastic,
-        gravity_work: e.gravity_work,
-        driver_work: e.driver_work,
-        damping_dissipation: e.damping_dissipation,
-        friction_dissipation: e.friction_dissipation,
-        bond_dissipation: e.bond_dissipation,
-        balance: e.balance(),
-        contacts: s.contact_count(),
-        bonds: s.bond_count(),
-        broken_bonds: s.broken_bond_count(),
-    }
-}
-
-/// One row of the walls' CSV: step, time, and per wall its displacement and the force of
-/// the particles on it.
-fn wall_row<C: ContactLaw, B: CohesionModel, I: Integrator>(
-    s: &Simulation<C, B, I>,
-) -> Vec<String> {
-    let mut row = vec![s.step_count().to_string(), s.time().to_string()];
-    for k in 0..s.walls().len() {
-        let (d, f) = (s.wall_displacement(k), s.wall_force(k));
-        row.extend([d.x, d.y, f.x, f.y].map(|v| v.to_string()));
-    }
-    row
 }
 
 fn model_name(p: &Prepared) -> String {
@@ -329,17 +342,12 @@ fn model_name(p: &Prepared) -> String {
 
 /// The one generic function every combination ends in: sets Δt (given, or a fraction of
 /// the estimate), builds (which checks Δt and the initial overlaps), and checks or runs.
-fn simulate<C, B, I>(
+fn simulate<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
     builder: SimulationBuilder<C, B, I>,
     p: &Prepared,
     output: Option<Output>,
     job: Job,
-) -> Result<Outcome, SceneError>
-where
-    C: ContactLaw + Clone,
-    B: CohesionModel + Clone,
-    I: Integrator + Clone,
-{
+) -> Result<Outcome, SceneError> {
     let dt = match p.dt {
         Some(dt) => dt,
         None => {
@@ -356,7 +364,7 @@ where
             p.fraction * estimate.dt
         }
     };
-    let mut sim = builder.dt(dt).build().map_err(|e| {
+    let sim = builder.dt(dt).build().map_err(|e| {
         let context = match e {
             DemError::TimeStepTooLarge { .. } => "`run.dt`".to_owned(),
             DemError::Guard(_) => format!("`{}`: the initial state", p.specimen_key),
@@ -377,60 +385,105 @@ where
         dt,
         steps,
     };
-    let options = match job {
+    let (options, checkpoint) = match job {
         Job::Check => return Ok(Outcome::Checked(check)),
-        Job::Run(options) => options,
+        Job::Run(options) => (options, None),
+        Job::Resume {
+            checkpoint,
+            options,
+        } => (options, Some(checkpoint)),
     };
     if options.announce {
         println!("{check}");
     }
+    run(sim, check, p, output, &options, checkpoint)
+}
 
-    let mut writer = match &output {
-        Some(o) => {
-            std::fs::create_dir_all(&o.dir).map_err(|source| SceneError::Io {
-                path: o.dir.display().to_string(),
-                source,
-            })?;
-            let path = o.dir.join(&o.file);
-            let w = csv::Writer::from_path(&path).map_err(|source| SceneError::Csv {
+/// Runs `start` (the scene as built) or, with `checkpoint`, the state saved there, to the
+/// run's end, writing the output.
+fn run<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
+    start: Simulation<C, B, I>,
+    check: CheckReport,
+    p: &Prepared,
+    output: Option<Output>,
+    options: &RunOptions,
+    checkpoint: Option<PathBuf>,
+) -> Result<Outcome, SceneError> {
+    let steps = check.steps;
+    // Displacements and broken bonds are measured from the start of the run, also when
+    // it is resumed: the scene built again is that start.
+    let mut reference = Reference::of(&start);
+    if let Some(specimen) = &p.specimen {
+        reference = reference.with_groups(specimen.groups())?;
+    }
+    let mut sim = match &checkpoint {
+        None => start,
+        Some(path) => {
+            dem_io::load_checkpoint::<C, B, I>(path).map_err(|source| SceneError::Checkpoint {
                 path: path.display().to_string(),
                 source,
-            })?;
-            Some((w, path))
+            })?
         }
-        None => None,
     };
-    let csv_error = |path: &Path, source: csv::Error| SceneError::Csv {
-        path: path.display().to_string(),
-        source,
-    };
-    let walls_path = output
+    let resumed_at = checkpoint.as_ref().map(|_| sim.step_count());
+    let resumed = resumed_at.is_some();
+
+    let dir = output.as_ref().map(|o| o.dir.clone());
+    if let Some(dir) = &dir {
+        std::fs::create_dir_all(dir).map_err(|source| SceneError::Io {
+            path: dir.display().to_string(),
+            source,
+        })?;
+    }
+    let mut csv = match output
         .as_ref()
-        .and_then(|o| Some(o.dir.join(o.walls_file.as_ref()?)));
-    let mut walls_writer = match walls_path {
-        Some(path) => {
-            let mut w = csv::Writer::from_path(&path).map_err(|e| csv_error(&path, e))?;
-            let mut header = vec!["step".to_owned(), "time_s".to_owned()];
-            for k in 0..sim.walls().len() {
-                for column in ["dx_m", "dy_m", "fx_N", "fy_N"] {
-                    header.push(format!("wall{k}_{column}"));
-                }
-            }
-            w.write_record(&header).map_err(|e| csv_error(&path, e))?;
-            Some((w, path))
+        .and_then(|o| Some((&o.dir, o.csv.as_ref()?)))
+    {
+        Some((dir, (every, name))) => {
+            let path = dir.join(name);
+            Some(if resumed {
+                CsvSeries::continuing(&path, *every, &sim)?
+            } else {
+                let mut series = CsvSeries::create(&path, *every, &sim)?;
+                series.write(&sim)?;
+                series
+            })
         }
         None => None,
     };
-    let mut rows = 0usize;
-    if let Some((w, path)) = &mut writer {
-        w.serialize(energy_row(&sim))
-            .map_err(|e| csv_error(path, e))?;
-        rows += 1;
+    let mut vtk = match output.as_ref().and_then(|o| Some((&o.dir, o.vtk_every?))) {
+        Some((dir, every)) => {
+            let series = VtkSeries::new(dir.join(VTK_DIR), every)?.with_reference(reference);
+            Some(if resumed {
+                series.continuing(&sim)?
+            } else {
+                let mut series = series;
+                series.write(&sim)?;
+                series
+            })
+        }
+        None => None,
+    };
+    let saving = output
+        .as_ref()
+        .and_then(|o| Some((o.dir.join(CHECKPOINT_FILE), o.checkpoint_every?)));
+    if let (Some(o), Some((path, _))) = (&output, &saving) {
+        RunFile {
+            steps,
+            scene_path: o.scene_path.clone(),
+            scene: o.scene.clone(),
+        }
+        .write(path)?;
     }
-    if let Some((w, path)) = &mut walls_writer {
-        w.write_record(wall_row(&sim))
-            .map_err(|e| csv_error(path, e))?;
-    }
+    let save = |path: &Path, s: &Simulation<C, B, I>| {
+        dem_io::save_checkpoint(path, s).map_err(|source| SceneError::Checkpoint {
+            path: path.display().to_string(),
+            source,
+        })
+    };
+
+    let start_step = sim.step_count();
+    let to_go = steps.saturating_sub(start_step);
     let bar = if options.progress {
         let bar = ProgressBar::new(steps);
         bar.set_style(
@@ -439,60 +492,48 @@ where
             )
             .expect("a valid template"),
         );
+        bar.set_position(start_step);
+        bar.reset_eta();
         bar
     } else {
         ProgressBar::hidden()
     };
     let started = Instant::now();
-    let every = output.as_ref().map_or(u64::MAX, |o| o.every);
-    let tick = (steps / 500).max(1);
-    let mut failed: Option<(PathBuf, csv::Error)> = None;
-    let record = Every::new(every, |s: &Simulation<C, B, I>| {
-        if let Some((w, path)) = &mut writer
-            && let Err(e) = w.serialize(energy_row(s))
-        {
-            failed = Some((path.clone(), e));
-            return Flow::Stop;
-        }
-        if let Some((w, path)) = &mut walls_writer
-            && let Err(e) = w.write_record(wall_row(s))
-        {
-            failed = Some((path.clone(), e));
-            return Flow::Stop;
-        }
-        rows += 1;
-        Flow::Continue
+    let tick = (to_go / 500).max(1);
+    let interval = |every: Option<u64>| every.unwrap_or(u64::MAX);
+    let csv_every = interval(output.as_ref().and_then(|o| Some(o.csv.as_ref()?.0)));
+    let vtk_every = interval(output.as_ref().and_then(|o| o.vtk_every));
+    let write_csv = Every::new(csv_every, |s: &Simulation<C, B, I>| match &mut csv {
+        Some(c) => c.write(s),
+        None => Ok(()),
     });
+    let write_vtk = Every::new(vtk_every, |s: &Simulation<C, B, I>| match &mut vtk {
+        Some(v) => v.write(s),
+        None => Ok(()),
+    });
+    let write_checkpoint = Every::new(
+        saving.as_ref().map_or(u64::MAX, |(_, every)| *every),
+        |s: &Simulation<C, B, I>| match &saving {
+            Some((path, _)) => save(path, s).map_err(|e| DemError::observer(e.to_string())),
+            None => Ok(()),
+        },
+    );
     let progress = Every::new(tick, |s: &Simulation<C, B, I>| {
         bar.set_position(s.step_count());
         bar.set_message(format!("{:.5}", s.time()));
     });
-    let taken = sim.run(steps, &mut (record, progress));
+    let taken = sim.run(
+        to_go,
+        &mut (write_csv, write_vtk, write_checkpoint, progress),
+    );
     bar.finish_and_clear();
     let taken = taken.map_err(|e| SceneError::simulation("the run", e))?;
-    if let Some((path, e)) = failed {
-        return Err(csv_error(&path, e));
+    // The state at the end, for `dem resume --steps` to go on from (unless just saved).
+    if let Some((path, every)) = &saving
+        && (taken == 0 || !sim.step_count().is_multiple_of(*every))
+    {
+        save(path, &sim)?;
     }
-    let walls_csv = match walls_writer {
-        Some((mut w, path)) => {
-            w.flush().map_err(|source| SceneError::Io {
-                path: path.display().to_string(),
-                source,
-            })?;
-            Some(path)
-        }
-        None => None,
-    };
-    let csv = match writer {
-        Some((mut w, path)) => {
-            w.flush().map_err(|source| SceneError::Io {
-                path: path.display().to_string(),
-                source,
-            })?;
-            Some((path, rows))
-        }
-        None => None,
-    };
     Ok(Outcome::Ran(RunReport {
         check,
         steps: taken,
@@ -500,7 +541,9 @@ where
         seconds: started.elapsed().as_secs_f64(),
         energy: *sim.energy(),
         broken_bonds: sim.broken_bond_count(),
-        csv,
-        walls_csv,
+        resumed_at,
+        csv: csv.map(|c| (c.path().to_path_buf(), c.rows())),
+        vtk: vtk.map(|v| (v.pvd_path(), v.frame_count())),
+        checkpoint: saving.map(|(path, _)| path),
     }))
 }

@@ -514,7 +514,7 @@ impl<'de> Deserialize<'de> for DtSpec {
     }
 }
 
-/// `[output]`: the energy ledger as CSV.
+/// `[output]`: the CSV time series, the VTK series for ParaView and the checkpoints.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
@@ -522,15 +522,21 @@ pub struct OutputSpec {
     /// `dem run --out DIR` overrides it). Relative to the working directory.
     #[serde(default)]
     pub dir: Option<String>,
-    /// Steps between rows of the energy CSV, ≥ 1. A row is also written at step 0.
-    pub every: u64,
-    /// The energy CSV's file name in `dir` (default `energy.csv`).
+    /// Steps between rows of the CSV time series, ≥ 1 (`every` is accepted for it, as in
+    /// older scenes). A row is also written at step 0. Default: no CSV.
+    #[serde(default, alias = "every")]
+    pub csv_every: Option<u64>,
+    /// The CSV's file name in `dir` (default `energy.csv`).
     #[serde(default = "energy_csv")]
     pub energy_csv: String,
-    /// A CSV of every wall's displacement and the force of the particles on it, at the
-    /// same steps, in `dir` (e.g. `"walls.csv"`; default: not written).
+    /// Steps between frames of the VTK series (`dir/vtk/series.pvd`), ≥ 1. A frame is also
+    /// written at step 0. Default: no VTK output.
     #[serde(default)]
-    pub walls_csv: Option<String>,
+    pub vtk_every: Option<u64>,
+    /// Steps between checkpoints (`dir/checkpoint.ckpt`, replaced each time, and once more
+    /// at the end of the run), ≥ 1, which `dem resume` continues. Default: none.
+    #[serde(default)]
+    pub checkpoint_every: Option<u64>,
 }
 
 fn one() -> f64 {

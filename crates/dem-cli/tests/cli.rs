@@ -25,7 +25,12 @@ fn scene(name: &str) -> String {
 
 #[test]
 fn help_goes_to_stdout_with_exit_code_0() {
-    for args in [&["--help"][..], &["run", "--help"], &["check", "--help"]] {
+    for args in [
+        &["--help"][..],
+        &["run", "--help"],
+        &["check", "--help"],
+        &["resume", "--help"],
+    ] {
         let out = dem(args);
         assert_eq!(out.status.code(), Some(0), "{args:?}");
         let stdout = text(&out.stdout);
@@ -34,8 +39,54 @@ fn help_goes_to_stdout_with_exit_code_0() {
     }
     let stdout = text(&dem(&["--help"]).stdout);
     assert!(
-        stdout.contains("run") && stdout.contains("check"),
+        stdout.contains("run") && stdout.contains("check") && stdout.contains("resume"),
         "{stdout}"
+    );
+    let stdout = text(&dem(&["resume", "--help"]).stdout);
+    assert!(
+        stdout.contains("CHECKPOINT") && stdout.contains("--steps"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn resume_continues_a_stopped_run_to_its_end() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("dem-cli-resume");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene_file = dir.join("scene.toml");
+    let text = std::fs::read_to_string(scene("default.toml"))
+        .unwrap()
+        .replace(
+            "csv_every = 500",
+            "csv_every = 50\ncheckpoint_every = 100\nvtk_every = 100",
+        );
+    std::fs::write(&scene_file, text).unwrap();
+    let out_dir = dir.join("out");
+    let (scene_path, out_path) = (scene_file.to_str().unwrap(), out_dir.to_str().unwrap());
+    let run = dem(&["run", scene_path, "--steps", "150", "--out", out_path]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let checkpoint = out_dir.join("checkpoint.ckpt");
+    let stdout = text(&run.stdout);
+    assert!(stdout.contains("dem resume"), "{stdout}");
+    let resumed = dem(&["resume", checkpoint.to_str().unwrap(), "--steps", "300"]);
+    assert_eq!(resumed.status.code(), Some(0), "{}", text(&resumed.stderr));
+    let stdout = text(&resumed.stdout);
+    assert!(
+        stdout.contains("resumed at step 150: 150 steps"),
+        "{stdout}"
+    );
+    // Rows at 0, 50, …, 300.
+    let csv = std::fs::read_to_string(out_dir.join("energy.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 7, "{csv}");
+    assert!(out_dir.join("vtk/particles_000000300.vtu").exists());
+    // A checkpoint that is not one.
+    let bad = dem(&["resume", scene_path]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(
+        text(&bad.stderr).starts_with("dem: "),
+        "{}",
+        text(&bad.stderr)
     );
 }
 

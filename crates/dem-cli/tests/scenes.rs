@@ -142,24 +142,9 @@ fn a_run_to_completion_writes_the_energy_csv() {
         .iter()
         .map(str::to_owned)
         .collect();
-    assert_eq!(
-        header,
-        [
-            "step",
-            "time_s",
-            "kinetic_J",
-            "elastic_J",
-            "gravity_work_J",
-            "driver_work_J",
-            "damping_dissipation_J",
-            "friction_dissipation_J",
-            "bond_dissipation_J",
-            "balance_J",
-            "contacts",
-            "bonds",
-            "broken_bonds"
-        ]
-    );
+    // The dem-io series: the ledger's columns, then the floor's.
+    assert_eq!(header, dem_io::CsvSeries::header(1));
+    assert_eq!(header[2], "kinetic_J");
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
     assert_eq!(rows.len(), 3);
     let steps: Vec<&str> = rows.iter().map(|r| &r[0]).collect();
@@ -235,10 +220,9 @@ fn every_combination_of_laws_builds_and_steps() {
 }
 
 #[test]
-fn the_walls_csv_has_a_displacement_and_a_force_per_wall() {
+fn the_csv_has_a_position_a_displacement_and_a_force_per_wall() {
     let out = scratch("walls");
-    let text = SMALL.replace("energy_csv = \"ledger.csv\"", "walls_csv = \"walls.csv\"");
-    let report = SceneFile::parse(&text, None)
+    let report = SceneFile::parse(SMALL, None)
         .unwrap()
         .run(&RunOptions {
             out: Some(out.clone()),
@@ -246,31 +230,112 @@ fn the_walls_csv_has_a_displacement_and_a_force_per_wall() {
             announce: false,
         })
         .unwrap();
-    assert_eq!(report.walls_csv, Some(out.join("walls.csv")));
-    let mut reader = csv::Reader::from_path(out.join("walls.csv")).unwrap();
-    let header: Vec<String> = reader
-        .headers()
+    let mut reader = csv::Reader::from_path(out.join("ledger.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 3);
+    // The floor does not move; by step 200 the hexagons stand on it.
+    assert_eq!(&rows[2][at("wall0_y_m")], "-1e-3");
+    assert_eq!(&rows[2][at("wall0_dy_m")], "0e0");
+    let fy: f64 = rows[2][at("wall0_fy_N")].parse().unwrap();
+    assert!(fy < 0.0, "{fy}");
+    assert_eq!(report.steps, 250);
+}
+
+/// The small scene with every kind of output.
+fn with_all_output() -> String {
+    SMALL.replace(
+        "every = 100\n",
+        "csv_every = 50\nvtk_every = 100\ncheckpoint_every = 100\n",
+    )
+}
+
+#[test]
+fn a_resumed_run_ends_as_an_uninterrupted_one_bit_for_bit() {
+    let quiet = RunOptions {
+        out: None,
+        progress: false,
+        announce: false,
+    };
+    let (straight, stopped) = (scratch("straight"), scratch("stopped"));
+    let file = SceneFile::parse(&with_all_output(), None).unwrap();
+    let whole = file
+        .run(&RunOptions {
+            out: Some(straight.clone()),
+            ..quiet.clone()
+        })
+        .unwrap();
+    assert_eq!(whole.steps, 250);
+    assert_eq!(whole.checkpoint, Some(straight.join("checkpoint.ckpt")));
+    assert_eq!(whole.vtk.as_ref().map(|v| v.1), Some(3));
+
+    // Stopped after 130 steps (its last checkpoint, at the end), then resumed to 250.
+    let part = file
+        .clone()
+        .with_steps(130)
+        .run(&RunOptions {
+            out: Some(stopped.clone()),
+            ..quiet.clone()
+        })
+        .unwrap();
+    assert_eq!(part.steps, 130);
+    let resumed = SceneFile::resume(stopped.join("checkpoint.ckpt"), Some(250), &quiet).unwrap();
+    assert_eq!(resumed.resumed_at, Some(130));
+    assert_eq!(resumed.steps, 120);
+    assert_eq!(resumed.energy, whole.energy);
+
+    // The final states are the same to the bit, and so is every output file.
+    for name in ["checkpoint.ckpt", "ledger.csv", "vtk/series.pvd"] {
+        let a = std::fs::read(straight.join(name)).unwrap();
+        let b = std::fs::read(stopped.join(name)).unwrap();
+        assert!(a == b, "{name} differs");
+    }
+    let frames = dem_io::vtk::read_pvd(straight.join("vtk/series.pvd")).unwrap();
+    assert_eq!(frames.len(), 3 * 2); // steps 0, 100, 200: particles and walls
+    for d in frames {
+        let a = std::fs::read(straight.join("vtk").join(&d.file)).unwrap();
+        let b = std::fs::read(stopped.join("vtk").join(&d.file)).unwrap();
+        assert!(a == b, "{} differs", d.file);
+    }
+    // The run file now says 250 steps: resuming again has nothing left to do.
+    let again = SceneFile::resume(stopped.join("checkpoint.ckpt"), None, &quiet).unwrap();
+    assert_eq!(again.steps, 0);
+}
+
+#[test]
+fn resuming_needs_the_run_file_and_the_scene_s_laws() {
+    let quiet = RunOptions::default();
+    let dir = scratch("resume-errors");
+    let file = SceneFile::parse(&with_all_output(), None)
         .unwrap()
-        .iter()
-        .map(str::to_owned)
-        .collect();
-    assert_eq!(
-        header,
-        [
-            "step",
-            "time_s",
-            "wall0_dx_m",
-            "wall0_dy_m",
-            "wall0_fx_N",
-            "wall0_fy_N"
-        ]
+        .with_steps(20);
+    file.run(&RunOptions {
+        out: Some(dir.clone()),
+        ..quiet.clone()
+    })
+    .unwrap();
+    let checkpoint = dir.join("checkpoint.ckpt");
+    // Another law in the run file: the checkpoint's types are named.
+    let run_file = dem_cli::run_file(&checkpoint);
+    let text = std::fs::read_to_string(&run_file).unwrap();
+    std::fs::write(&run_file, text.replace("feng_owen", "tillemans_herrmann")).unwrap();
+    let e = SceneFile::resume(&checkpoint, None, &quiet).unwrap_err();
+    assert!(
+        e.to_string().contains("TillemansHerrmann") && e.to_string().contains("FengOwen"),
+        "{e}"
     );
-    assert_eq!(reader.records().count(), 3);
-    // Without walls the key is refused.
-    let text = text.replace(
-        "[[walls]]\nhalf_plane = { point = [0.0, -0.001], normal = [0.0, 1.0] }\n",
-        "",
-    );
-    let e = SceneFile::parse(&text, None).unwrap().check().unwrap_err();
-    assert_eq!(e.key(), Some("output.walls_csv"), "{e}");
+    // No run file.
+    std::fs::remove_file(&run_file).unwrap();
+    let e = SceneFile::resume(&checkpoint, None, &quiet).unwrap_err();
+    assert!(e.to_string().contains("checkpoint.toml"), "{e}");
+}
+
+#[test]
+fn output_intervals_must_be_positive() {
+    for key in ["csv_every", "vtk_every", "checkpoint_every"] {
+        let text = SMALL.replace("every = 100\n", &format!("{key} = 0\n"));
+        let e = SceneFile::parse(&text, None).unwrap().check().unwrap_err();
+        assert_eq!(e.key(), Some(format!("output.{key}").as_str()), "{e}");
+    }
 }
