@@ -236,8 +236,9 @@ fn the_csv_has_a_position_a_displacement_and_a_force_per_wall() {
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
     assert_eq!(rows.len(), 3);
     // The floor does not move; by step 200 the hexagons stand on it.
-    assert_eq!(&rows[2][at("wall0_y_m")], "-1e-3");
-    assert_eq!(&rows[2][at("wall0_dy_m")], "0e0");
+    let value = |name: &str| rows[2][at(name)].parse::<f64>().unwrap();
+    assert_eq!(value("wall0_y_m"), -0.001);
+    assert_eq!(value("wall0_dy_m"), 0.0);
     let fy: f64 = rows[2][at("wall0_fy_N")].parse().unwrap();
     assert!(fy < 0.0, "{fy}");
     assert_eq!(report.steps, 250);
