@@ -20,6 +20,10 @@ pub(crate) struct PairResult {
     pub energy: f64,
     pub damping_power: f64,
     pub friction_power: f64,
+    /// The normal component of the relative velocity the law saw (v_n of
+    /// [`ContactInput::normal_velocity`](dem_contact::ContactInput::normal_velocity)): the
+    /// ledger books the dashpot's work at the end-of-step velocity from it.
+    pub normal_velocity: f64,
 }
 
 /// The candidate pairs of one kind (particle–particle or particle–wall), sorted, with the

@@ -14,9 +14,17 @@ use crate::particle::free_part;
 /// checked:
 ///
 /// `kinetic + elastic + dissipated() − external_work()` stays equal to its initial value
-/// when the laws account for everything (exactly for conservative laws up to the
-/// integrator's error; dissipation and driver work are integrated with the rectangle rule,
-/// so they carry an O(Δt) error).
+/// when the laws account for everything, up to the integrator's error.
+///
+/// How each term is booked: the energies (kinetic, elastic, gravity's work) are read off
+/// the state after each step. The contact dashpots' power is taken at the end-of-step
+/// velocities (the viscous force of the step times the relative normal velocity after the
+/// correction) and the drivers' power `−F·v` likewise, and both are integrated with the
+/// trapezoid rule: the booked work then agrees with the kinetic energy the integrator
+/// takes out to second order in Δt, also at the jump of a contact's onset (booking the
+/// law's power at the velocity the force pass saw, half a step behind, erred by about
+/// `γ_n·Δt/4` of the kinetic energy per collision). Friction and bond dissipation are
+/// increments of the step (slip and damage work over Δt), booked as they come.
 ///
 /// A law without a potential (Tillemans–Herrmann) reports no stored energy: its balance
 /// drifts by design.
@@ -79,6 +87,26 @@ impl EnergyLedger {
     }
 }
 
+/// The power of a contact's dashpot force at the end-of-step normal velocity `v_n`.
+///
+/// The law reports the power `P* = −f_v·v*` of the viscous force `f_v` it applied at the
+/// velocity `v*` it saw ([`PairResult::normal_velocity`]); the force then acts on the
+/// bodies while the integrator carries them to the end of the step. Booked at `v*`, the
+/// work lags the motion by a fraction of a step and the ledger's balance drifts by about
+/// `γ_n·Δt/4` of the kinetic energy per collision (a first-order error: 8 % of the
+/// approach energy for a collision at `γ_n·Δt = 0.14`); booked as `−f_v·v_n` it agrees with
+/// the kinetic energy the integrator takes out to second order (for velocity Verlet, whose
+/// velocity update is the mean of the step's two forces, the remaining error is a second
+/// difference of the velocity). A law that reports a power at `v* = 0` keeps it.
+#[inline]
+fn dashpot_power_at_end(r: &PairResult, v_n: f64) -> f64 {
+    if r.normal_velocity == 0.0 {
+        r.damping_power
+    } else {
+        r.damping_power * (v_n / r.normal_velocity)
+    }
+}
+
 /// What the ledger reads after a step.
 pub(crate) struct LedgerInput<'a> {
     pub bodies: &'a Bodies,
@@ -88,6 +116,10 @@ pub(crate) struct LedgerInput<'a> {
     pub forces: &'a [DVec3],
     /// The particle–particle and the particle–wall results.
     pub contacts: [&'a [PairResult]; 2],
+    /// Their pairs (`[i, j]` particles, `[i, w]` particle and wall).
+    pub pairs: [&'a [[u32; 2]]; 2],
+    /// The particles' centres at the force pass (the contact points' lever arms).
+    pub centres: &'a [DVec2],
     pub plate: &'a [PlateForce],
     pub bonds: &'a [BondResponse],
     pub wall_reactions: &'a [DVec2],
@@ -119,6 +151,9 @@ pub(crate) struct EnergyBook {
     pub ledger: EnergyLedger,
     /// Σ M g·x at the start, moved when a constraint change moves it.
     gravity_reference: f64,
+    /// The dashpots' power and the drivers' power after the last booking: the trapezoid
+    /// rule integrates these two rates over the next step.
+    previous_rates: [f64; 2],
 }
 
 impl EnergyBook {
@@ -128,12 +163,14 @@ impl EnergyBook {
         Self {
             ledger: EnergyLedger::default(),
             gravity_reference,
+            previous_rates: [0.0; 2],
         }
     }
 
     /// Books the state after a step: the energies now, and with `dt` the powers of the step
-    /// integrated with the rectangle rule (without, nothing is integrated: the state after
-    /// building or after a constraint change).
+    /// (the dashpots' and the drivers' by the trapezoid rule from the last booking's;
+    /// without `dt` nothing is integrated: the state after building or after a constraint
+    /// change, whose powers start the next step's trapezoid).
     pub fn book(&mut self, s: &LedgerInput<'_>, dt: Option<f64>) {
         let b = s.bodies;
         let mut kinetic = 0.0;
@@ -147,11 +184,26 @@ impl EnergyBook {
             kinetic += 0.5 * (m * (v.x * v.x + v.y * v.y) + th * v.z * v.z);
         }
         let (mut elastic, mut damping, mut friction) = (0.0, 0.0, 0.0);
-        for r in s.contacts[0].iter().chain(s.contacts[1]) {
-            if r.active {
+        let point_velocity = |i: u32, p: DVec2| {
+            let (d, c) = (&s.dofs[i as usize], s.centres[i as usize]);
+            DVec2::new(d.v.x, d.v.y) + d.v.z * (p - c).perp()
+        };
+        for (kind, (results, pairs)) in s.contacts.iter().zip(s.pairs).enumerate() {
+            for (r, &[i, j]) in results.iter().zip(pairs) {
+                if !r.active {
+                    continue;
+                }
                 elastic += r.energy;
-                damping += r.damping_power;
                 friction += r.friction_power;
+                if r.damping_power != 0.0 {
+                    let other = if kind == 0 {
+                        point_velocity(j, r.point)
+                    } else {
+                        s.wall_velocities[j as usize]
+                    };
+                    let v_n = (other - point_velocity(i, r.point)).dot(r.normal);
+                    damping += dashpot_power_at_end(r, v_n);
+                }
             }
         }
         for r in s.plate {
@@ -183,11 +235,13 @@ impl EnergyBook {
         e.kinetic = kinetic;
         e.elastic = elastic;
         if let Some(dt) = dt {
-            e.damping_dissipation += damping * dt;
+            let [damping_before, driver_before] = self.previous_rates;
+            e.damping_dissipation += 0.5 * dt * (damping_before + damping);
+            e.driver_work += 0.5 * dt * (driver_before + driver_power);
             e.friction_dissipation += friction * dt;
             e.bond_dissipation += bond_dissipation * dt;
-            e.driver_work += driver_power * dt;
         }
+        self.previous_rates = [damping, driver_power];
         e.gravity_work = gravity_work;
     }
 
@@ -228,6 +282,8 @@ impl EnergyBook {
                 e.friction_dissipation,
                 e.bond_dissipation,
                 self.gravity_reference,
+                self.previous_rates[0],
+                self.previous_rates[1],
             ],
         )
     }

@@ -67,7 +67,7 @@ impl Frame<'_> {
         let pair = ContactPair::Particles(i as u32, j as u32);
         let input = ContactInput::new(&o, relative_velocity, properties, self.dt, pair);
         let f = law.force(&input, state);
-        self.result(&o, &f, i, Some(j))
+        self.result(&o, &f, input.normal_velocity(), i, Some(j))
     }
 
     /// The contact of particle `i` and wall `w`.
@@ -96,12 +96,19 @@ impl Frame<'_> {
         };
         let input = ContactInput::new(&o, relative_velocity, properties, self.dt, pair);
         let f = law.force(&input, state);
-        self.result(&o, &f, i, None)
+        self.result(&o, &f, input.normal_velocity(), i, None)
     }
 
     /// The force and torques of a law's response at the overlap's contact point.
     #[inline]
-    fn result(&self, o: &Overlap, f: &ContactResponse, i: usize, j: Option<usize>) -> PairResult {
+    fn result(
+        &self,
+        o: &Overlap,
+        f: &ContactResponse,
+        normal_velocity: f64,
+        i: usize,
+        j: Option<usize>,
+    ) -> PairResult {
         let centres = &self.placement.centres;
         let force = f.normal * o.normal + f.tangential * o.tangent();
         let p = o.contact_point;
@@ -118,6 +125,7 @@ impl Frame<'_> {
             energy: f.energy,
             damping_power: f.damping_power,
             friction_power: f.friction_power,
+            normal_velocity,
         }
     }
 }

@@ -287,6 +287,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
                 self.particle_contacts.results(),
                 self.wall_contacts.results(),
             ],
+            pairs: [self.particle_contacts.pairs(), self.wall_contacts.pairs()],
+            centres: &self.placement.centres,
             plate: &self.plate.results,
             bonds: self.bonds.responses(),
             wall_reactions: &self.walls.reaction,

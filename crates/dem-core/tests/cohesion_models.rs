@@ -449,8 +449,8 @@ fn glued_nuts_dissipate_the_work_of_the_platen() {
     // The glued nuts of Section 6.2.2 (22 hexagons, beams with damage, eq. 7 + 9 contact),
     // compressed at ten times the paper's speed until the glue has failed. The work the
     // two loaded rows put in is what the specimen stores, carries and dissipates: the
-    // ledger balances. Damage dissipation is booked exactly per bond, contact friction
-    // and the driver work by the rectangle rule, O(Δt).
+    // ledger balances. Damage dissipation is booked exactly per bond, contact friction as
+    // each step's slip work, the driver work by the trapezoid rule.
     let specimen = dem_core::mesh::glued_nut_specimen().unwrap();
     let t = 6.5e-3;
     let model = DamageBeam::new(DamageBeamParameters::glued_nuts());

@@ -238,9 +238,10 @@ fn driver_work_balances_the_energy() {
     sim.run(10_000, &mut ()).unwrap();
     let e = sim.energy();
     assert!(e.driver_work > 0.0);
-    // The driver power is integrated by the rectangle rule: O(Δt) of the work, ~1e-3 here.
+    // The driver power is integrated by the trapezoid rule: measured 1.0e-4 of the work
+    // (the rectangle rule, O(Δt), gave about 1e-3).
     assert!(
-        (e.balance() - b0).abs() < 5e-3 * e.driver_work,
+        (e.balance() - b0).abs() < 5e-4 * e.driver_work,
         "balance {} for work {}",
         e.balance() - b0,
         e.driver_work

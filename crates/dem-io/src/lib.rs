@@ -91,12 +91,13 @@ use serde::de::DeserializeOwned;
 pub const MAGIC: [u8; 8] = *b"DEM-CKPT";
 
 /// The version of the checkpoint format this build writes and reads. It changes whenever
-/// the layout of the file or of the saved state changes.
+/// the layout of the file or of the saved state changes (2: the energy ledger keeps the
+/// last step's dashpot and driver powers for the trapezoid rule).
 ///
 /// ```
-/// assert_eq!(dem_io::FORMAT_VERSION, 1);
+/// assert_eq!(dem_io::FORMAT_VERSION, 2);
 /// ```
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Bytes before the body: magic, version, body length.
 const PREAMBLE: usize = 8 + 4 + 8;
