@@ -12,6 +12,14 @@
 //!   --strain E     stop at this nominal strain (default 0.025), or earlier when the
 //!                  stress has fallen below 20 % of the peak
 //!   --seed N       seed of the first sample (default 1)
+//!   --dt T         time step in s (default 4e-7; 1.5e-7 with `--reading modulus`)
+//!   --reading R    how the paper's k_n = 2000 kN/cm² is read: `area` (default; per cm of
+//!                  interface, 2e12 N/m³) or `modulus` (a modulus of the pair, 2e10 Pa,
+//!                  divided by the distance of the two centroids)
+//!   --gear         the paper's Gear predictor–corrector (`GearPc5Damped`) instead of
+//!                  velocity Verlet
+//!   --unchecked-dt build past the step check (to measure where a step fails; the run
+//!                  guard stays on)
 //!   --out DIR      output folder (default out/concrete)
 //! ```
 //!
@@ -28,8 +36,10 @@
 //! ψ = 0; bond/matrix ratios k_n 0.1, k_t 0.4, strength 0.25; aggregate/matrix k 2.8,
 //! strength 100; ρ = 2500 kg/m³; broken interfaces hand over to eq. 5 + eq. 8 contact with
 //! E_0 = 1e9 Pa, no damping and no friction; Δt = 4e-7 s (below the step estimate of every
-//! sample: at 5e-7 s one of the seven had a locally unstable cell that broke its
-//! interfaces); velocity Verlet.
+//! sample: at 5e-7 s, the paper's step, one of the seven had a locally unstable cell that
+//! broke its interfaces; `--dt` sets it); velocity Verlet, or with `--gear` the paper's
+//! Gear predictor–corrector (`GearPc5Damped`), whose estimate is far smaller (see
+//! `docs/concrete.md`).
 //!
 //! It writes, per sample, `sample_K.csv` (strain, stress, broken interfaces), and
 //! `stress_strain.csv` (every sample and their mean on a common strain grid),
@@ -44,6 +54,7 @@ use common::cli::{self, Args};
 use common::svg;
 use dem_core::bonds_from_adjacency_with;
 use dem_core::cohesion::{BondStatus, InterfaceParameters, InterfaceSpec, SofteningInterface};
+use dem_core::integrate::GearPc5Damped;
 use dem_core::mesh::{
     AggregatePlacement, Grading, Outline, Phase, PhaseMap, RandomLattice, SharedEdge,
 };
@@ -60,6 +71,10 @@ struct Options {
     speed: f64,
     strain: f64,
     seed: u64,
+    dt: Option<f64>,
+    reading: Reading,
+    gear: bool,
+    unchecked_dt: bool,
     out: PathBuf,
 }
 
@@ -70,6 +85,10 @@ fn options() -> Result<Options, String> {
         speed: 0.1,
         strain: 0.025,
         seed: 1,
+        dt: None,
+        reading: Reading::PerArea,
+        gear: false,
+        unchecked_dt: false,
         out: PathBuf::from("out/concrete"),
     };
     let mut args = Args::new();
@@ -80,12 +99,26 @@ fn options() -> Result<Options, String> {
             "--speed" => o.speed = args.positive(&flag)?,
             "--strain" => o.strain = args.positive(&flag)?,
             "--seed" => o.seed = args.parse(&flag)?,
+            "--dt" => o.dt = Some(args.positive(&flag)?),
+            "--reading" => {
+                o.reading = match args.value(&flag)?.as_str() {
+                    "area" => Reading::PerArea,
+                    "modulus" => Reading::Modulus,
+                    other => {
+                        return Err(format!(
+                            "--reading must be `area` or `modulus`, got `{other}`"
+                        ));
+                    }
+                }
+            }
+            "--gear" => o.gear = true,
+            "--unchecked-dt" => o.unchecked_dt = true,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
             other => {
                 return Err(cli::unknown(
                     other,
                     "usage: concrete [--samples N] [--spacing S] [--speed V] [--strain E] \
-                     [--seed N] [--out DIR]",
+                     [--seed N] [--dt T] [--reading area|modulus] [--gear] [--unchecked-dt] [--out DIR]",
                 ));
             }
         }
@@ -104,7 +137,6 @@ fn options() -> Result<Options, String> {
 
 /// Side of the specimen (m).
 const SIZE: f64 = 0.1;
-const DT: f64 = 4e-7;
 /// Time over which the platen's speed ramps up (s).
 const RAMP_TIME: f64 = 1e-3;
 // Walls, in the order they are added.
@@ -112,7 +144,27 @@ const LOWER: usize = 0;
 const UPPER: usize = 1;
 
 type Law = Composite<TillemansHerrmann, ViscousCoulomb>;
-type Sim = Simulation<Law, SofteningInterface, VelocityVerlet>;
+
+/// How the paper's interface stiffnesses k_n = 2000 kN/cm², k_t = 600 kN/cm² are read.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Reading {
+    /// Per cm of interface: stiffnesses per unit area 2e12 and 6e11 N/m³ for every pair.
+    PerArea,
+    /// As moduli (2e10 and 6e9 Pa) of the pair: per unit area E/L, L the distance of the
+    /// pair's centroids.
+    Modulus,
+}
+
+impl Reading {
+    /// The default step: below the step estimate of every sample at 2.5 mm cells.
+    fn default_dt(self) -> f64 {
+        match self {
+            Reading::PerArea => 4e-7,
+            Reading::Modulus => 1.5e-7,
+        }
+    }
+}
+type Sim<I> = Simulation<Law, SofteningInterface, I>;
 
 fn main() {
     cli::main_with("concrete", options, run);
@@ -123,7 +175,11 @@ fn run(o: &Options) -> Result<(), DemError> {
     let started = Instant::now();
     let mut curves = Vec::new();
     for k in 0..o.samples {
-        let curve = sample(o, k, started)?;
+        let curve = if o.gear {
+            sample(o, k, started, GearPc5Damped)?
+        } else {
+            sample(o, k, started, VelocityVerlet)?
+        };
         curves.push(curve);
     }
     // The samples on a common strain grid, and their mean where all have reached.
@@ -192,6 +248,23 @@ fn run(o: &Options) -> Result<(), DemError> {
         .iter()
         .map(|c| c.iter().map(|p| p.1).fold(0.0, f64::max) * 1e-6)
         .collect();
+    // Per sample: the secant modulus at 1 ‰ (the initial modulus, before any interface
+    // softens much), the peak and the strain at the peak.
+    println!("| sample | modulus at 1 ‰ (GPa) | peak stress (MPa) | strain at the peak (‰) |");
+    println!("| --- | --- | --- | --- |");
+    for (k, c) in curves.iter().enumerate() {
+        let peak = c
+            .iter()
+            .copied()
+            .fold((0.0, 0.0), |a, p| if p.1 > a.1 { p } else { a });
+        println!(
+            "| {} | {:.2} | {:.2} | {:.1} |",
+            k + 1,
+            at(c, 1e-3) / 1e-3 * 1e-9,
+            peak.1 * 1e-6,
+            peak.0 * 1e3
+        );
+    }
     let m = peaks.iter().sum::<f64>() / peaks.len() as f64;
     let sd = (peaks.iter().map(|p| (p - m).powi(2)).sum::<f64>() / peaks.len() as f64).sqrt();
     println!(
@@ -212,7 +285,12 @@ fn run(o: &Options) -> Result<(), DemError> {
 }
 
 /// One random sample: builds it, compresses it, returns (strain, stress) every 20 steps.
-fn sample(o: &Options, k: u64, started: Instant) -> Result<Vec<(f64, f64)>, DemError> {
+fn sample<I: Integrator>(
+    o: &Options,
+    k: u64,
+    started: Instant,
+    integrator: I,
+) -> Result<Vec<(f64, f64)>, DemError> {
     let seed = o.seed + k;
     let outline = Outline::rectangle(DVec2::ZERO, DVec2::splat(SIZE))?;
     let specimen = RandomLattice::new(o.spacing, 1.0, seed)?.build(&outline)?;
@@ -228,6 +306,7 @@ fn sample(o: &Options, k: u64, started: Instant) -> Result<Vec<(f64, f64)>, DemE
     let layout = placement.place(&outline)?;
     let map = PhaseMap::new(&specimen, &layout.aggregates)?;
     let matrix = InterfaceSpec::concrete_matrix();
+    let dt = o.dt.unwrap_or(o.reading.default_dt());
     let phase_spec = |p: Phase| match p {
         Phase::Matrix => matrix,
         Phase::Bond => matrix.scaled(0.1, 0.4, 0.25),
@@ -236,7 +315,14 @@ fn sample(o: &Options, k: u64, started: Instant) -> Result<Vec<(f64, f64)>, DemE
     let model = SofteningInterface::new(InterfaceParameters::concrete_matrix());
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
     let bonds = bonds_from_adjacency_with(&specimen, 1.0, |e, _edge, geometry| {
-        let spec = phase_spec(map.edge_phases()[e]);
+        let mut spec = phase_spec(map.edge_phases()[e]);
+        if o.reading == Reading::Modulus {
+            // The paper's 2000 and 600 kN/cm² as moduli of the pair: per unit area of the
+            // interface k = E/L, L the distance of the two centroids. `concrete_matrix`
+            // holds them per cm of interface (E/1 cm), hence the factor 1 cm/L.
+            let length = (geometry.centres[1] - geometry.centres[0]).length();
+            spec = spec.scaled(0.01 / length, 0.01 / length, 1.0);
+        }
         let factor = rng.random_range(0.9..1.1);
         model.bond_with(
             geometry,
@@ -247,7 +333,7 @@ fn sample(o: &Options, k: u64, started: Instant) -> Result<Vec<(f64, f64)>, DemE
         TillemansHerrmann::new(1e9, 0.0)?,
         ViscousCoulomb::new(0.0, 0.0)?,
     );
-    let mut sim: Sim = Simulation::builder(law)
+    let builder = Simulation::builder(law)
         .particles(
             specimen
                 .cells()
@@ -260,9 +346,13 @@ fn sample(o: &Options, k: u64, started: Instant) -> Result<Vec<(f64, f64)>, DemE
             WallMotion::Velocity(DVec2::ZERO),
         )
         .cohesion(model, bonds)
-        .integrator(VelocityVerlet)
-        .dt(DT)
-        .build()?;
+        .integrator(integrator)
+        .dt(dt);
+    let mut sim: Sim<I> = if o.unchecked_dt {
+        builder.unchecked_dt().build()?
+    } else {
+        builder.build()?
+    };
     println!(
         "sample {}: {} particles ({} aggregate), {} interfaces ({} bond phase), aggregates {:.1} % of the area; stable step {:.3e} s",
         k + 1,
@@ -297,7 +387,7 @@ fn sample(o: &Options, k: u64, started: Instant) -> Result<Vec<(f64, f64)>, DemE
     let mut stage = 0;
     let mut next_report = 0.0;
     loop {
-        if sim.time() <= RAMP_TIME + DT {
+        if sim.time() <= RAMP_TIME + dt {
             let v = o.speed * (sim.time() / RAMP_TIME).min(1.0);
             sim.set_wall_motion(UPPER, WallMotion::Velocity(DVec2::new(0.0, -v)))?;
         }
@@ -375,9 +465,9 @@ struct Drawing<'a> {
 impl Drawing<'_> {
     /// The particles (aggregate dark, matrix light) with the eliminated interfaces
     /// `broken` in black along the edges they joined.
-    fn draw(
+    fn draw<I: Integrator>(
         &self,
-        sim: &Sim,
+        sim: &Sim<I>,
         broken: &[[u32; 2]],
         path: &Path,
         stage: &str,

@@ -11,6 +11,10 @@
 //!   --failure-strain EM ε_m of the glue (default 0.23, the paper's)
 //!   --study            the parameter study of Section 6.2.2 instead of one run: ε₀ and
 //!                      ε_m each varied alone (see below)
+//!   --gear             the paper's Gear predictor–corrector (`GearPc5Damped`) instead of
+//!                      velocity Verlet
+//!   --unchecked-dt     build past the step check (the paper's Δt is beyond Gear's
+//!                      estimate; the run guard stays on)
 //!   --out DIR          output folder (default out/glued_nuts)
 //! ```
 //!
@@ -58,6 +62,7 @@ use common::cli::{self, Args, group};
 use common::svg;
 use dem_core::bonds_from_adjacency;
 use dem_core::cohesion::{DamageBeam, DamageBeamParameters};
+use dem_core::integrate::GearPc5Damped;
 use dem_core::mesh::glued_nut_specimen;
 use dem_core::prelude::*;
 use std::fmt::Write as _;
@@ -71,6 +76,8 @@ struct Options {
     damage_strain: f64,
     failure_strain: f64,
     study: bool,
+    gear: bool,
+    unchecked_dt: bool,
     out: PathBuf,
 }
 
@@ -82,6 +89,8 @@ fn options() -> Result<Options, String> {
         damage_strain: DamageBeamParameters::glued_nuts().damage_strain(),
         failure_strain: DamageBeamParameters::glued_nuts().failure_strain(),
         study: false,
+        gear: false,
+        unchecked_dt: false,
         out: PathBuf::from("out/glued_nuts"),
     };
     let mut args = Args::new();
@@ -93,12 +102,14 @@ fn options() -> Result<Options, String> {
             "--damage-strain" => o.damage_strain = args.positive(&flag)?,
             "--failure-strain" => o.failure_strain = args.positive(&flag)?,
             "--study" => o.study = true,
+            "--gear" => o.gear = true,
+            "--unchecked-dt" => o.unchecked_dt = true,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
             other => {
                 return Err(cli::unknown(
                     other,
                     "usage: glued_nuts [--speed V] [--displacement D] [--damping G] \
-                     [--damage-strain E0] [--failure-strain EM] [--study] [--out DIR]",
+                     [--damage-strain E0] [--failure-strain EM] [--study] [--gear] [--unchecked-dt] [--out DIR]",
                 ));
             }
         }
@@ -113,7 +124,7 @@ const DT: f64 = 1e-4;
 const RAMP_TIME: f64 = 0.1;
 
 type Law = Composite<FengOwen, CoulombSpring>;
-type Sim = Simulation<Law, DamageBeam, VelocityVerlet>;
+type Sim<I> = Simulation<Law, DamageBeam, I>;
 
 /// One row of the load–displacement record.
 #[derive(Clone, Copy, Default)]
@@ -161,6 +172,21 @@ fn simulate(
     displacement: f64,
     out: Option<&Path>,
 ) -> Result<Outcome, DemError> {
+    if o.gear {
+        simulate_with(o, glue, displacement, out, GearPc5Damped)
+    } else {
+        simulate_with(o, glue, displacement, out, VelocityVerlet)
+    }
+}
+
+/// [`simulate`] with `integrator`.
+fn simulate_with<I: Integrator>(
+    o: &Options,
+    glue: DamageBeamParameters,
+    displacement: f64,
+    out: Option<&Path>,
+    integrator: I,
+) -> Result<Outcome, DemError> {
     let started = Instant::now();
     let specimen = glued_nut_specimen()?;
     let model = DamageBeam::new(glue);
@@ -174,19 +200,23 @@ fn simulate(
         .cells()
         .iter()
         .map(|c| Particle::new(c.polygon.clone(), c.pose(), 3300.0).with_thickness(THICKNESS));
-    let mut sim: Sim = Simulation::builder(law)
+    let builder = Simulation::builder(law)
         .particles(particles)
         .motion(&bottom, push(0.0))
         .motion(&top, push(0.0))
         .cohesion(model, bonds)
-        .integrator(VelocityVerlet)
-        .dt(DT)
-        .build()?;
+        .integrator(integrator)
+        .dt(DT);
+    let mut sim: Sim<I> = if o.unchecked_dt {
+        builder.unchecked_dt().build()?
+    } else {
+        builder.build()?
+    };
     let height = specimen.outline().aabb().max.y;
     let frame = Frame {
         max: specimen.outline().aabb().max,
     };
-    let draw = |sim: &Sim, name: &str, stage: &str| -> std::io::Result<()> {
+    let draw = |sim: &Sim<I>, name: &str, stage: &str| -> std::io::Result<()> {
         match out {
             Some(dir) => frame.draw(sim, &dir.join(name), stage),
             None => Ok(()),
@@ -464,7 +494,7 @@ struct Frame {
 impl Frame {
     /// The nuts in their current places (light grey), every intact beam between the
     /// centres it joins, green when undamaged, through orange to red as d → 1.
-    fn draw(&self, sim: &Sim, path: &Path, stage: &str) -> std::io::Result<()> {
+    fn draw<I: Integrator>(&self, sim: &Sim<I>, path: &Path, stage: &str) -> std::io::Result<()> {
         let polys: Vec<(Vec<DVec2>, &str)> = (0..sim.particle_count())
             .map(|i| {
                 (

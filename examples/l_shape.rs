@@ -10,7 +10,11 @@
 //!   --displacement D   stop at this displacement of the loaded edge in m (default 0.02),
 //!                      or earlier when the panel is cut through
 //!   --seed N           lattice seed (default 2001)
-//!   --dt T             time step in s (default 5e-7)
+//!   --dt T             time step in s (default 1e-6, the paper's)
+//!   --gear             the paper's integrator, Gear's predictor–corrector (`GearPc5Damped`),
+//!                      instead of velocity Verlet
+//!   --unchecked-dt     build past the step check (Gear's estimate is just below the
+//!                      paper's Δt; the run guard stays on)
 //!   --out DIR          output folder (default out/l_shape)
 //! ```
 //!
@@ -21,7 +25,9 @@
 //! over 2 ms and then stays constant. Data of the paper in SI: contacts by eq. 5 + eq. 8
 //! with the data of Section 5.5 (E_n = 1e9 Pa, γ_n = 1e5 1/s, μ_t = γ_t = 0,
 //! ρ = 5000 kg/m³, Δt = 1e-6 s); beams E = 1000 kN/cm² = 1e10 Pa (G = E/2.4, ν = 0.2,
-//! which the paper does not give), ε_max = 0.03, φ_max = 3° (eq. 13); velocity Verlet.
+//! which the paper does not give), ε_max = 0.03, φ_max = 3° (eq. 13); velocity Verlet, or
+//! with `--gear` Gear's predictor–corrector in the form that is stable with this damping
+//! (`GearPc5Damped`, see the dem-integrate docs).
 //!
 //! It writes `load_displacement.csv` (time, displacement of the loaded edge, the vertical
 //! force on it per metre of thickness, broken beams, kinetic energy),
@@ -36,6 +42,7 @@ use common::cli::{self, Args, group};
 use common::svg;
 use dem_core::bonds_from_adjacency;
 use dem_core::cohesion::{BondStatus, BrittleBeam, BrittleBeamParameters};
+use dem_core::integrate::GearPc5Damped;
 use dem_core::mesh::{Outline, Quadrant, RandomLattice, SharedEdge};
 use dem_core::prelude::*;
 use std::fmt::Write as _;
@@ -48,6 +55,8 @@ struct Options {
     displacement: f64,
     seed: u64,
     dt: f64,
+    gear: bool,
+    unchecked_dt: bool,
     out: PathBuf,
 }
 
@@ -57,7 +66,9 @@ fn options() -> Result<Options, String> {
         speed: 0.1,
         displacement: 0.02,
         seed: 2001,
-        dt: 5e-7,
+        dt: 1e-6,
+        gear: false,
+        unchecked_dt: false,
         out: PathBuf::from("out/l_shape"),
     };
     let mut args = Args::new();
@@ -68,12 +79,14 @@ fn options() -> Result<Options, String> {
             "--displacement" => o.displacement = args.positive(&flag)?,
             "--dt" => o.dt = args.positive(&flag)?,
             "--seed" => o.seed = args.parse(&flag)?,
+            "--gear" => o.gear = true,
+            "--unchecked-dt" => o.unchecked_dt = true,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
             other => {
                 return Err(cli::unknown(
                     other,
                     "usage: l_shape [--spacing S] [--speed V] [--displacement D] [--seed N] \
-                     [--dt T] [--out DIR]",
+                     [--dt T] [--gear] [--unchecked-dt] [--out DIR]",
                 ));
             }
         }
@@ -94,7 +107,7 @@ const CORNER: f64 = 0.25;
 const RAMP_TIME: f64 = 2e-3;
 
 type Law = Composite<TillemansHerrmann, ViscousCoulomb>;
-type Sim = Simulation<Law, BrittleBeam, VelocityVerlet>;
+type Sim<I> = Simulation<Law, BrittleBeam, I>;
 
 /// One row of the load–displacement record.
 #[derive(Clone, Copy)]
@@ -126,6 +139,15 @@ fn main() {
 }
 
 fn run(o: &Options) -> Result<(), DemError> {
+    if o.gear {
+        simulate(o, GearPc5Damped)
+    } else {
+        simulate(o, VelocityVerlet)
+    }
+}
+
+/// The test with `integrator`.
+fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
     let started = Instant::now();
     let outline = Outline::l_shape(
@@ -146,22 +168,28 @@ fn run(o: &Options) -> Result<(), DemError> {
         .cells()
         .iter()
         .map(|c| Particle::new(c.polygon.clone(), c.pose(), 5000.0));
-    let mut sim: Sim = Simulation::builder(law)
+    let builder = Simulation::builder(law)
         .particles(particles)
         .motion(&fixed, Motion::Fixed)
         .motion(&loaded, lift(0.0))
         .cohesion(model, bonds)
-        .integrator(VelocityVerlet)
-        .dt(o.dt)
-        .build()?;
+        .integrator(integrator)
+        .dt(o.dt);
+    let mut sim: Sim<I> = if o.unchecked_dt {
+        builder.unchecked_dt().build()?
+    } else {
+        builder.build()?
+    };
     println!(
-        "l_shape: {} Voronoi particles, {} beams, {} fixed, {} loaded, edge speed {} m/s, Δt = {:e} s",
+        "l_shape: {} Voronoi particles, {} beams, {} fixed, {} loaded, edge speed {} m/s, \
+         Δt = {:e} s; estimate: {}",
         sim.particle_count(),
         sim.bond_count(),
         fixed.len(),
         loaded.len(),
         o.speed,
-        o.dt
+        o.dt,
+        sim.stable_dt(),
     );
     let mut kind = vec![Kind::Free; sim.particle_count()];
     for &i in &fixed {
@@ -176,7 +204,7 @@ fn run(o: &Options) -> Result<(), DemError> {
         kind,
     };
     let y0: Vec<f64> = loaded.iter().map(|&i| sim.position(i as usize).y).collect();
-    let displacement = |sim: &Sim| {
+    let displacement = |sim: &Sim<I>| {
         loaded
             .iter()
             .zip(&y0)
@@ -185,7 +213,7 @@ fn run(o: &Options) -> Result<(), DemError> {
             / loaded.len() as f64
     };
     // The force the loaded particles exert on the specimen: minus the force on them.
-    let load = |sim: &Sim| -loaded.iter().map(|&i| sim.force(i as usize).y).sum::<f64>();
+    let load = |sim: &Sim<I>| -loaded.iter().map(|&i| sim.force(i as usize).y).sum::<f64>();
 
     let mut records: Vec<Record> = Vec::new();
     let mut cracks: Vec<Crack> = Vec::new();
@@ -390,9 +418,9 @@ impl Drawing<'_> {
     /// The particles in their current places, supports dark blue, the loaded edge dark
     /// red, and every broken beam as a black stroke along the edge the two particles
     /// shared, carried with the first particle of the pair.
-    fn draw(
+    fn draw<I: Integrator>(
         &self,
-        sim: &Sim,
+        sim: &Sim<I>,
         frame: &Frame,
         cracks: &[Crack],
         path: &Path,

@@ -30,6 +30,7 @@
 mod common;
 
 use common::cli::{Args, main_with, unknown};
+use common::honeycomb;
 use dem_core::SimulationBuilder;
 use dem_core::cohesion::{BeamElasticity, BrittleBeam, BrittleBeamParameters};
 use dem_core::prelude::*;
@@ -40,37 +41,15 @@ const SIDE: usize = 50;
 
 type Law = Composite<FengOwen, CoulombSpring>;
 
-/// The hexagons of `benches/step.rs`: 1 cm on the honeycomb lattice pressed by 0.15 %,
-/// slightly turned.
+/// The hexagons of `benches/step.rs`.
 fn hexagons() -> Result<Vec<Particle>, DemError> {
-    let r = 0.01;
-    let apothem = r * 3f64.sqrt() / 2.0;
-    let squeeze = 1.0 - 1.5e-3;
-    let hex = ConvexPolygon::regular(6, r)?;
-    let (dx, dy) = (1.5 * r * squeeze, 2.0 * apothem * squeeze);
-    let mut x = 0x2545_F491_4F6C_DD1Du64;
-    let mut jitter = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2e-3
-    };
-    let mut particles = Vec::with_capacity(SIDE * SIDE);
-    for c in 0..SIDE {
-        for k in 0..SIDE {
-            let y = dy * (k as f64 + 0.5 + 0.5 * (c % 2) as f64);
-            let pos = DVec2::new(dx * (c as f64 + 0.5), y);
-            particles.push(Particle::new(hex.clone(), Pose::new(pos, jitter()), 7850.0));
-        }
-    }
-    Ok(particles)
+    honeycomb::hexagons(SIDE)
 }
 
 /// `particles` in the box of `benches/step.rs` under gravity, on one thread.
 fn pack(particles: Vec<Particle>) -> Result<SimulationBuilder<Law>, DemError> {
-    let r = 0.01;
-    let dx = 1.5 * r * (1.0 - 1.5e-3);
-    let width = dx * SIDE as f64 + 0.5 * r;
+    let r = honeycomb::RADIUS;
+    let width = honeycomb::box_width(SIDE);
     let law = Composite::new(FengOwen::new(1e12, 1e4)?, CoulombSpring::new(1e8, 0.29)?);
     Ok(Simulation::builder(law)
         .particles(particles)

@@ -6,6 +6,8 @@
 //! cargo run --release --example steel_nuts [-- options]
 //!   --time T    simulated time in s (default 41.2, the paper's last picture)
 //!   --speed V   speed of the moving platen in m/s (default 6.2e-4, the paper's)
+//!   --gear      the paper's Gear predictor–corrector (`GearPc5Damped`) instead of
+//!               velocity Verlet
 //!   --out DIR   output folder (default out/steel_nuts)
 //! ```
 //!
@@ -36,6 +38,7 @@ mod common;
 use common::cli::{self, Args, group};
 use common::svg;
 use dem_core::contact::{ContactInput, ContactPair, ContactResponse, InvalidValue};
+use dem_core::integrate::GearPc5Damped;
 use dem_core::mesh::steel_nut_specimen;
 use dem_core::prelude::*;
 use std::fmt::Write as _;
@@ -45,6 +48,7 @@ use std::time::Instant;
 struct Options {
     time: f64,
     speed: f64,
+    gear: bool,
     out: PathBuf,
 }
 
@@ -52,6 +56,7 @@ fn options() -> Result<Options, String> {
     let mut o = Options {
         time: 41.2,
         speed: 6.2e-4,
+        gear: false,
         out: PathBuf::from("out/steel_nuts"),
     };
     let mut args = Args::new();
@@ -59,11 +64,12 @@ fn options() -> Result<Options, String> {
         match flag.as_str() {
             "--time" => o.time = args.positive(&flag)?,
             "--speed" => o.speed = args.positive(&flag)?,
+            "--gear" => o.gear = true,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
             other => {
                 return Err(cli::unknown(
                     other,
-                    "usage: steel_nuts [--time T] [--speed V] [--out DIR]",
+                    "usage: steel_nuts [--time T] [--speed V] [--gear] [--out DIR]",
                 ));
             }
         }
@@ -128,13 +134,22 @@ impl ContactLaw for SofterNut {
     }
 }
 
-type Sim = Simulation<SofterNut, NoCohesion, VelocityVerlet>;
+type Sim<I> = Simulation<SofterNut, NoCohesion, I>;
 
 fn main() {
     cli::main_with("steel_nuts", options, run);
 }
 
 fn run(o: &Options) -> Result<(), DemError> {
+    if o.gear {
+        simulate(o, GearPc5Damped)
+    } else {
+        simulate(o, VelocityVerlet)
+    }
+}
+
+/// The test with `integrator`.
+fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
     let started = Instant::now();
     let specimen = steel_nut_specimen()?;
@@ -150,7 +165,7 @@ fn run(o: &Options) -> Result<(), DemError> {
         friction: PlateFriction::new(8.4e8, 0.26)?,
         pressure: PlatePressure::Weight { gravity: 9.81 },
     };
-    let mut sim: Sim = Simulation::builder(law)
+    let mut sim: Sim<I> = Simulation::builder(law)
         .particles(particles)
         .wall(Wall::half_plane(DVec2::ZERO, DVec2::Y)?)
         .moving_wall(
@@ -159,7 +174,7 @@ fn run(o: &Options) -> Result<(), DemError> {
         )
         .background_plate(plate)
         .parallel(PARALLEL)
-        .integrator(VelocityVerlet)
+        .integrator(integrator)
         .dt(DT)
         .build()?;
     println!(
@@ -261,7 +276,7 @@ struct View {
 impl View {
     /// The nuts shaded by their downward velocity: black at the platen's speed, white at
     /// rest (clamped to that range), with the platens as lines.
-    fn draw(&self, sim: &Sim, path: &Path) -> std::io::Result<()> {
+    fn draw<I: Integrator>(&self, sim: &Sim<I>, path: &Path) -> std::io::Result<()> {
         let shades: Vec<String> = (0..sim.particle_count())
             .map(|i| {
                 let s = (-sim.velocity(i).y / self.speed).clamp(0.0, 1.0);

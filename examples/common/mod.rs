@@ -3,6 +3,8 @@
 
 pub mod chart;
 pub mod cli;
+pub mod honeycomb;
+pub mod pile;
 pub mod svg;
 
 use dem_core::prelude::*;

@@ -305,8 +305,8 @@ fn positive_or_infinite(name: &'static str, v: f64) -> Result<f64, InvalidValue>
 pub enum TripReason {
     /// The energy balance grew: energy appeared that no source supplied.
     #[error(
-        "energy appeared without a source: the ledger's balance grew by {residual:e} J, \
-         {:.3} of the {scale:e} J that passed through the system (limit {limit}); particle \
+        "energy appeared without a source: the ledger's balance grew by {residual:.4e} J, \
+         {:.3} of the {scale:.4e} J that passed through the system (limit {limit}); particle \
          {fastest} has the largest kinetic energy",
         residual / scale
     )]
@@ -369,7 +369,7 @@ pub enum TripReason {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 #[error(
-    "the run guard stopped the run at step {step} (t = {time} s): {reason}; reduce the time \
+    "the run guard stopped the run at step {step} (t = {time:.6e} s): {reason}; reduce the time \
      step, or loosen the guard (SimulationBuilder::guard)"
 )]
 pub struct GuardTrip {
