@@ -55,13 +55,13 @@ fn resume_continues_a_stopped_run_to_its_end() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let scene_file = dir.join("scene.toml");
-    let text = std::fs::read_to_string(scene("default.toml"))
+    let scene_text = std::fs::read_to_string(scene("default.toml"))
         .unwrap()
         .replace(
             "csv_every = 500",
             "csv_every = 50\ncheckpoint_every = 100\nvtk_every = 100",
         );
-    std::fs::write(&scene_file, text).unwrap();
+    std::fs::write(&scene_file, scene_text).unwrap();
     let out_dir = dir.join("out");
     let (scene_path, out_path) = (scene_file.to_str().unwrap(), out_dir.to_str().unwrap());
     let run = dem(&["run", scene_path, "--steps", "150", "--out", out_path]);
