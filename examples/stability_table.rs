@@ -133,6 +133,7 @@ impl Verdict {
     fn short(&self) -> String {
         match self {
             Verdict::Stable => "stable".into(),
+            Verdict::BlownUp(why) if why.starts_with("guard:") => why.clone(),
             Verdict::BlownUp(why) => format!("blow-up ({why})"),
             Verdict::Energy(e) => format!("energy +{:.0} %", 100.0 * e),
             Verdict::Growth(e) => format!("growth to {e:.1e} E_el"),
@@ -341,7 +342,7 @@ fn pack_run<C: ContactLaw + Clone, I: Integrator>(
         verdict = Verdict::Growth(late / reference);
     }
     let verdict = match observed {
-        Err(e) => Verdict::BlownUp(format!("Err at step {}: {e}", sim.step_count() - first)),
+        Err(e) => Verdict::BlownUp(failed(&e, sim.step_count() - first)),
         Ok(_) => verdict,
     };
     (verdict, ledger, fastest)
@@ -389,6 +390,20 @@ fn pack_limit<C: ContactLaw + Clone, I: Integrator>(
     Ok(limit)
 }
 
+/// The table's text for a run that ended in `e` at `step` (counted from the run's start):
+/// for a run guard trip its reason and step, else the error.
+fn failed(e: &DemError, step: u64) -> String {
+    match e {
+        DemError::Guard(trip) => match trip.reason {
+            dem_core::TripReason::EnergyWithoutSource { .. } => {
+                format!("guard: energy without a source at step {step}")
+            }
+            other => format!("guard: {other} at step {step}"),
+        },
+        other => format!("Err at step {step}: {other}"),
+    }
+}
+
 /// The collision of two hexagons face on: the builder, their relative speed 0.1 m/s.
 fn collision_builder<C: ContactLaw + Clone>(law: C) -> Result<SimulationBuilder<C>, DemError> {
     let hex = ConvexPolygon::regular(6, RADIUS)?;
@@ -424,7 +439,7 @@ fn collision_run<C: ContactLaw + Clone, I: Integrator>(
     // The contact lasts about π/ω ≈ 5e-5 s: far fewer than this many steps at any Δt here.
     for _ in 0..200_000 {
         if let Err(e) = sim.step() {
-            return Verdict::BlownUp(format!("Err at step {}: {e}", sim.step_count()));
+            return Verdict::BlownUp(failed(&e, sim.step_count()));
         }
         let contact = sim.contact_count() > 0;
         touched |= contact;

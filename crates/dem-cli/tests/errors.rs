@@ -275,7 +275,7 @@ fn the_library_checks_of_the_built_scene_name_their_key() {
     let msg = e.to_string();
     assert!(matches!(e, SceneError::Simulation { .. }), "{msg}");
     assert!(
-        msg.starts_with("line 23: `run.dt`: Δt = 0.01 s exceeds the largest stable step"),
+        msg.starts_with("line 23: `run.dt`: Δt = 1e-2 s exceeds the largest stable step"),
         "{msg}"
     );
     // A group the specimen does not have.

@@ -97,7 +97,7 @@ pub enum DemError {
     /// The time step is beyond the largest stable step of the scene's stiffest mode
     /// ([`Simulation::stable_dt`](crate::Simulation::stable_dt)).
     #[error(
-        "Δt = {dt} s exceeds the largest stable step {estimate}; reduce Δt, or build with \
+        "Δt = {dt:e} s exceeds the largest stable step {estimate}; reduce Δt, or build with \
          SimulationBuilder::unchecked_dt to go past the check"
     )]
     TimeStepTooLarge {

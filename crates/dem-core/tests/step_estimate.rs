@@ -292,7 +292,7 @@ fn the_refusal_names_the_step_the_mode_and_the_way_out() {
     let err = builder.clone().build().unwrap_err();
     let text = err.to_string();
     assert!(
-        text.starts_with("Δt = 0.001 s exceeds the largest stable step"),
+        text.starts_with("Δt = 1e-3 s exceeds the largest stable step"),
         "{text}"
     );
     assert!(
