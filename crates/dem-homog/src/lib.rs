@@ -10,7 +10,8 @@
 //! * **RVEs** (Section 5.2, Fig. 10), [`RveSet`]: around every *base particle* M the
 //!   members are the particles whose reference centres lie within the circle of diameter
 //!   N·d̄ (RVE_N, d̄ the mean equal-area diameter); base particles are those whose circle
-//!   lies wholly inside the [`SpecimenOutline`]. Membership is computed once from the
+//!   lies wholly inside the [`SpecimenOutline`] (or, with [`BaseRule::CutByOutline`], every
+//!   particle, its RVE cut to the specimen). Membership is computed once from the
 //!   reference configuration and kept for the run.
 //! * **Boundary particles**: the members that receive a force from outside the RVE — a
 //!   contact or bond with a non-member, or an external (wall) force. **f**ᵢ is the sum of
@@ -154,5 +155,5 @@ pub use glam;
 pub use gradient::{FitOrder, GradientFit};
 pub use outline::SpecimenOutline;
 pub use output::CSV_COLUMNS;
-pub use rve::{BoundaryRule, RveOptions, RveSet};
+pub use rve::{BaseRule, BoundaryRule, RveOptions, RveSet};
 pub use snapshot::{BondForce, ContactForce, ExternalForce, ParticleState, Snapshot};

@@ -29,6 +29,42 @@ pub enum BoundaryRule {
     ReferenceHull,
 }
 
+/// Which particles are base particles, and what becomes of an RVE whose circle leaves the
+/// specimen.
+///
+/// ```
+/// use dem_homog::{BaseRule, RveOptions, RveSet, Snapshot, SpecimenOutline};
+/// use dem_homog::glam::DVec2;
+/// // A 10 × 10 square lattice of unit particles filling the box [0, 10]².
+/// let pts: Vec<DVec2> = (0..100).map(|k| DVec2::new((k % 10) as f64 + 0.5, (k / 10) as f64 + 0.5)).collect();
+/// let snap = Snapshot::at_rest(&pts, &vec![1.0; 100]).unwrap();
+/// let outline = SpecimenOutline::rectangle(DVec2::ZERO, DVec2::splat(10.0)).unwrap();
+/// assert_eq!(BaseRule::default(), BaseRule::CircleInside);
+/// let cut = RveOptions::new(3.0).unwrap().with_bases(BaseRule::CutByOutline);
+/// let rves = RveSet::new(&snap, &outline, cut).unwrap();
+/// assert_eq!(rves.len(), 100);                    // every particle is a base particle
+/// // The corner particle's circle (radius 1.5) holds itself, its two neighbours at 1 and
+/// // the diagonal one at √2; the rest of the circle is outside the specimen.
+/// assert_eq!(rves.members(0), &[0, 1, 10, 11]);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum BaseRule {
+    /// The paper's rule (Section 5.2, Fig. 10b): a particle is a base particle when its
+    /// RVE circle lies wholly inside the specimen outline; the particles near the edge,
+    /// whose RVEs "are not complete and not representative anymore", are left out.
+    #[default]
+    CircleInside,
+    /// Every particle whose reference centre lies inside the outline is a base particle,
+    /// and its RVE is cut to the specimen: the members are the particles within the circle
+    /// whose reference centres lie inside the outline. A cut RVE is a smaller, lopsided
+    /// sample, but for a specimen loaded through its boundary (platens, walls) the forces
+    /// there are outside forces like any other, so the stresses remain averages over the
+    /// cut region; this gives profiles along a whole line even for RVEs as large as the
+    /// specimen (RVE39 in Fig. 17). A base particle that itself touches the boundary is
+    /// still refused by the polygon of eq. 21 ([`RveIssue::BaseOnBoundary`](crate::RveIssue)).
+    CutByOutline,
+}
+
 /// How RVEs are cut out.
 ///
 /// ```
@@ -46,6 +82,10 @@ pub struct RveOptions {
     pub boundary: BoundaryRule,
     /// The Taylor fit of eq. 26.
     pub fit: FitOrder,
+    /// The base particles, and RVEs cut by the outline or not (absent in older data: the
+    /// paper's rule).
+    #[serde(default)]
+    pub bases: BaseRule,
 }
 
 impl Default for RveOptions {
@@ -54,6 +94,7 @@ impl Default for RveOptions {
             size: 5.0,
             boundary: BoundaryRule::default(),
             fit: FitOrder::default(),
+            bases: BaseRule::default(),
         }
     }
 }
@@ -112,6 +153,18 @@ impl RveOptions {
         self.fit = fit;
         self
     }
+
+    /// The same options with another rule for the base particles.
+    ///
+    /// ```
+    /// use dem_homog::{BaseRule, RveOptions};
+    /// let o = RveOptions::default().with_bases(BaseRule::CutByOutline);
+    /// assert_eq!(o.bases, BaseRule::CutByOutline);
+    /// ```
+    pub fn with_bases(mut self, bases: BaseRule) -> Self {
+        self.bases = bases;
+        self
+    }
 }
 
 /// The RVEs of a specimen: the base particles and, for each, the indices of its members,
@@ -121,7 +174,9 @@ impl RveOptions {
 /// A member of the RVE of base particle M is every particle whose reference centre lies
 /// within the circle of diameter N·d̄ about M's reference centre (|**X** − **X**ᴹ| ≤ N·d̄/2,
 /// M itself included); d̄ is the mean equal-area diameter of all particles. A particle is
-/// a base particle when that circle lies wholly inside the specimen outline (Fig. 10b).
+/// a base particle when that circle lies wholly inside the specimen outline (Fig. 10b);
+/// with [`BaseRule::CutByOutline`] every particle inside the outline is one, and its RVE
+/// keeps only the members inside the outline.
 ///
 /// Membership is found with a uniform grid (cells of the RVE radius), so building costs
 /// O(particles + Σ members); the lists are stored flat (one index array, one offset per
@@ -250,20 +305,40 @@ struct Membership {
 }
 
 impl Membership {
-    /// Every point whose disc of `radius` lies inside `outline`, with the points within
-    /// `radius` of it (ascending).
-    fn find(points: &[DVec2], outline: &SpecimenOutline, radius: f64) -> Self {
+    /// Under [`BaseRule::CircleInside`] every point whose disc of `radius` lies inside
+    /// `outline`, with the points within `radius` of it (ascending); under
+    /// [`BaseRule::CutByOutline`] every point inside `outline`, with the points within
+    /// `radius` of it that are inside `outline` too.
+    fn find(points: &[DVec2], outline: &SpecimenOutline, radius: f64, rule: BaseRule) -> Self {
         let grid = CellGrid::new(points, radius);
         let mut m = Self {
             member_offsets: vec![0],
             ..Self::default()
         };
+        let inside: Vec<bool> = match rule {
+            BaseRule::CircleInside => Vec::new(),
+            BaseRule::CutByOutline => points.iter().map(|&p| outline.contains(p)).collect(),
+        };
         for (b, &xb) in points.iter().enumerate() {
-            if !outline.contains_disc(xb, radius) {
+            let base = match rule {
+                BaseRule::CircleInside => outline.contains_disc(xb, radius),
+                BaseRule::CutByOutline => inside[b],
+            };
+            if !base {
                 continue;
             }
             let start = m.members.len();
             grid.push_within(points, xb, radius, &mut m.members);
+            if rule == BaseRule::CutByOutline {
+                let mut keep = start;
+                for k in start..m.members.len() {
+                    if inside[m.members[k] as usize] {
+                        m.members[keep] = m.members[k];
+                        keep += 1;
+                    }
+                }
+                m.members.truncate(keep);
+            }
             m.members[start..].sort_unstable();
             m.bases.push(b as u32);
             m.base_positions.push(xb);
@@ -321,7 +396,7 @@ impl RveSet {
             .iter()
             .map(|p| p.reference_position)
             .collect();
-        let m = Membership::find(&points, outline, radius);
+        let m = Membership::find(&points, outline, radius, options.bases);
         let (hull_offsets, hulls) = if options.boundary == BoundaryRule::ReferenceHull {
             m.hulls(&points)
         } else {
