@@ -30,15 +30,21 @@
 //! particle's displacement that the platens' homogeneous deformation does not explain,
 //! where the shear bands stand out: `nonaffine_final.svg`.
 //!
-//! The RVE size study of Fig. 17 runs alongside: at three load stages (hardening, just
-//! past the peak, softening) the vertical stress homogenized over RVE3, RVE5, RVE7, RVE13
-//! and RVE39 (N particles across: a circle of diameter N lattice spacings) at the base
-//! particles of the vertical centre line, normalised by the platens' average stress:
-//! `rve_study.csv`, `rve_study_stage{1,2,3}.svg`. The pictures show the Love–Weber
-//! average over the members' area (`Averages::contact_stress`); the CSV has eq. 21 too,
-//! which overestimates the stress of small RVEs (see `docs/rve-study.md`). At the same
-//! stages and at the end, the horizontal strain ⟨ε₁₁⟩ over RVE5 around every base particle
-//! is drawn as a colour map (Fig. 21): `strain_xx_stage{1,2,3}.svg`, `strain_xx_final.svg`.
+//! The RVE size study of Fig. 17 runs alongside: the vertical stress homogenized over
+//! RVE3, RVE5, RVE7, RVE13 and RVE39 (N particles across: a circle of diameter N lattice
+//! spacings) at every particle of the vertical centre line, an RVE whose circle leaves the
+//! specimen cut to it, normalised by the platens' average stress. It is evaluated at every
+//! output, and three stages of the failure are picked afterwards, when the peak is known:
+//! (1) late hardening, the last output before the peak with σ₁ ≤ 98 % of the peak; (2) the
+//! peak; (3) softening, the first output after the peak with σ₁ < 80 % of it.
+//! `rve_study.csv` (these stages and the end), `rve_study_history.csv` (RVE3 and RVE5 at
+//! every output from stage 1 to 3), `rve_study_stage{1,2,3}.svg` with eq. 21
+//! (the paper's average) and `rve_study_love_weber_stage{1,2,3}.svg` with the Love–Weber
+//! average over the members' area (`Averages::contact_stress`), which eq. 21 overestimates
+//! for small RVEs (see `docs/rve-study.md`). At ε₁ = 1.5 %, just past the peak (σ₁ < 98 %
+//! of the peak so far), in softening (σ₁ < 80 %) and at the end, the horizontal strain
+//! ⟨ε₁₁⟩ over RVE5 around every base particle is drawn as a colour map (Fig. 21):
+//! `strain_xx_stage{1,2,3}.svg`, `strain_xx_final.svg`.
 //!
 //! The integrator is velocity Verlet, or with `--gear` the paper's Gear predictor–corrector
 //! in the form that is stable with strong damping (`GearPc5Damped`: the force pass sees the
@@ -51,7 +57,7 @@ mod common;
 
 use common::cli::{self, Args};
 use common::svg;
-use dem_core::homog::{RveOptions, RveSet, SpecimenOutline};
+use dem_core::homog::{BaseRule, RveOptions, RveSet, SpecimenOutline};
 use dem_core::mesh::{Outline, RandomLattice};
 use dem_core::prelude::*;
 use dem_core::snapshot;
@@ -251,7 +257,9 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
     let start: Vec<DVec2> = (0..sim.particle_count()).map(|i| sim.position(i)).collect();
     let study = RveStudy::new(&sim, o.spacing, x_left0, y_bottom0)?;
     let strain_map = StrainMap::new(&sim, o.spacing, x_left0, y_bottom0)?;
-    let mut stages: Vec<(usize, f64, Vec<[f64; 6]>)> = Vec::new();
+    // The RVE study at every output (one entry per record), the strain maps' stages drawn.
+    let mut profiles: Vec<Vec<RveRow>> = Vec::new();
+    let mut strain_maps = 0usize;
     sim.set_wall_motion(LEFT, servo([BOTTOM, TOP], side_gain, 0.04))?;
     sim.set_wall_motion(RIGHT, servo([BOTTOM, TOP], side_gain, 0.04))?;
 
@@ -302,28 +310,24 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
                 r.side_pressure,
                 r.kinetic
             );
-            // The stages of the RVE study: hardening (ε₁ = 1.5 %), just past the peak (2 %
-            // below it), softening (20 % below it).
-            let stage = match stages.len() {
+            // The strain maps' stages: hardening (ε₁ = 1.5 %), just past the peak (2 % below
+            // the peak so far), softening (20 % below it).
+            let stage = match strain_maps {
                 0 if r.axial_strain >= 0.015 => true,
                 1 if r.axial_stress < 0.98 * peak.0 => true,
                 2 if r.axial_stress < 0.8 * peak.0 => true,
                 _ => false,
             };
             if stage {
+                strain_maps += 1;
                 strain_map.draw(
                     &sim,
                     size,
-                    &o.out
-                        .join(format!("strain_xx_stage{}.svg", stages.len() + 1)),
+                    &o.out.join(format!("strain_xx_stage{strain_maps}.svg")),
                     r.axial_strain,
                 )?;
-                stages.push((
-                    stages.len() + 1,
-                    r.axial_strain,
-                    study.evaluate(&sim, axial)?,
-                ));
             }
+            profiles.push(study.evaluate(&sim, axial)?);
             if r.axial_stress > peak.0 {
                 peak = (r.axial_stress, records.len());
             } else if !peak_drawn && r.axial_stress < 0.9 * peak.0 && peak.0 > 1.5 {
@@ -400,7 +404,7 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         w0,
         &o.out.join("nonaffine_final.svg"),
     )?;
-    study.write(&stages, &o.out)?;
+    study.write(&records, &profiles, &o.out)?;
     strain_map.draw(
         &sim,
         size,
@@ -538,15 +542,36 @@ fn plates_outline<I: Integrator>(
     Ok(SpecimenOutline::rectangle(low, low + size)?)
 }
 
+/// One RVE of the study at one output: its base particle's current place, σ_yy/σ̄ by eq. 21
+/// and by the Love–Weber average (σ̄ the platens' average stress), and the RVE's shear
+/// strain.
+#[derive(Clone, Copy)]
+struct RveRow {
+    /// N of RVE_N.
+    size: f64,
+    position: DVec2,
+    eq21: f64,
+    love_weber: f64,
+    members: usize,
+    /// Whether the RVE circle leaves the specimen (the RVE is cut to it).
+    cut: bool,
+    /// The largest shear strain of eq. 22's ⟨ε⟩, √(((ε_xx − ε_yy)/2)² + ε_xy²), since the
+    /// start of the compression: it marks where the bands cross the line.
+    shear: f64,
+}
+
 /// The RVE size study of Fig. 17 along the vertical centre line.
 struct RveStudy {
     start: dem_core::homog::Snapshot,
+    outline: SpecimenOutline,
     sets: Vec<RveSet>,
 }
 
 impl RveStudy {
-    /// RVE sets from the state at the start of the compression: base particles within half
-    /// a spacing of the vertical centre line whose RVE circle fits in the specimen.
+    /// RVE sets from the state at the start of the compression, around every particle
+    /// within half a spacing of the vertical centre line; RVEs whose circle leaves the
+    /// specimen are cut to it (`BaseRule::CutByOutline`), so that every size gives a
+    /// profile along the whole line.
     fn new<I: Integrator>(
         sim: &Sim<I>,
         spacing: f64,
@@ -561,89 +586,178 @@ impl RveStudy {
         for n in RVE_SIZES {
             // dem-homog measures RVEs in mean equal-area diameters; Fig. 17 counts particles
             // across, i.e. lattice spacings.
-            let mut set = RveSet::new(&start, &outline, RveOptions::new(n * spacing / d_mean)?)?;
+            let options = RveOptions::new(n * spacing / d_mean)?.with_bases(BaseRule::CutByOutline);
+            let mut set = RveSet::new(&start, &outline, options)?;
             set.retain_bases(|_, x| (x.x - centre_x).abs() < 0.5 * spacing);
             sets.push(set);
         }
-        Ok(Self { start, sets })
+        Ok(Self {
+            start,
+            outline,
+            sets,
+        })
     }
 
-    /// For every base particle of every size: its height and σ_yy/σ̄ (σ̄ the platens'
-    /// average stress), one row per base particle and size: [size, x, y, σ_yy/σ̄ of the
-    /// Love–Weber average, σ_yy/σ̄ of eq. 21, members].
-    fn evaluate<I: Integrator>(&self, sim: &Sim<I>, axial: f64) -> Result<Vec<[f64; 6]>, DemError> {
+    /// Every RVE of every size now, `axial` the platens' average stress. The particles
+    /// touching a platen have no eq. 21 polygon (they are on their own RVE's boundary)
+    /// and are left out.
+    fn evaluate<I: Integrator>(&self, sim: &Sim<I>, axial: f64) -> Result<Vec<RveRow>, DemError> {
         let now = snapshot(sim, Some(&self.start));
         let mut rows = Vec::new();
         for (set, n) in self.sets.iter().zip(RVE_SIZES) {
             for r in set.evaluate(&now)?.records {
                 if let Ok(a) = r.averages {
-                    // Both compressive: the ratio is positive.
-                    rows.push([
-                        n,
-                        r.position.x,
-                        r.position.y,
-                        a.contact_stress.y_axis.y / -axial,
-                        a.stress.y_axis.y / -axial,
-                        r.members as f64,
-                    ]);
+                    let e = a.strain;
+                    rows.push(RveRow {
+                        size: n,
+                        position: r.position,
+                        // Both compressive: the ratios are positive.
+                        eq21: a.stress.y_axis.y / -axial,
+                        love_weber: a.contact_stress.y_axis.y / -axial,
+                        members: r.members,
+                        cut: !self
+                            .outline
+                            .contains_disc(r.reference_position, set.radius()),
+                        shear: (0.25 * (e.x_axis.x - e.y_axis.y).powi(2) + e.x_axis.y.powi(2))
+                            .sqrt(),
+                    });
                 }
             }
         }
         Ok(rows)
     }
 
+    /// The stages of Fig. 17 among the outputs `records` (the peak known): (1) the last
+    /// output before the peak with σ₁ ≤ 98 % of it, (2) the peak, (3) the first output
+    /// after it with σ₁ < 80 % of it; then the last output.
+    fn stages(records: &[Record]) -> [usize; 4] {
+        let peak = (0..records.len())
+            .reduce(|p, i| {
+                if records[i].axial_stress > records[p].axial_stress {
+                    i
+                } else {
+                    p
+                }
+            })
+            .unwrap_or(0);
+        let top = records.get(peak).map_or(0.0, |r| r.axial_stress);
+        let before = (0..peak)
+            .rev()
+            .find(|&i| records[i].axial_stress <= 0.98 * top)
+            .unwrap_or(0);
+        let last = records.len().saturating_sub(1);
+        let after = (peak..records.len())
+            .find(|&i| records[i].axial_stress < 0.8 * top)
+            .unwrap_or(last);
+        [before, peak, after, last]
+    }
+
+    /// `rve_study.csv` (the stages and the end) and the profiles of each stage, by eq. 21
+    /// and by the Love–Weber average, `profiles[i]` being the study at `records[i]`.
     fn write(
         &self,
-        stages: &[(usize, f64, Vec<[f64; 6]>)],
+        records: &[Record],
+        profiles: &[Vec<RveRow>],
         out: &std::path::Path,
     ) -> std::io::Result<()> {
         let mut csv = String::from(
-            "stage,axial_strain,rve,x_m,y_m,sigma_yy_over_mean,sigma_yy_polygon_over_mean,members\n",
+            "stage,axial_strain,axial_stress_over_q,rve,x_m,y_m,sigma_yy_eq21_over_mean,\
+             sigma_yy_love_weber_over_mean,members,cut,shear_strain\n",
         );
-        for (stage, strain, rows) in stages {
-            for r in rows {
+        let stages = Self::stages(records);
+        for (k, &i) in stages.iter().enumerate() {
+            let (r, rows) = (&records[i], &profiles[i]);
+            let stage = if k < 3 {
+                (k + 1).to_string()
+            } else {
+                "end".into()
+            };
+            for row in rows {
                 let _ = writeln!(
                     csv,
-                    "{stage},{strain:.6},{},{:.6},{:.6},{:.6},{:.6},{}",
-                    r[0], r[1], r[2], r[3], r[4], r[5]
+                    "{stage},{:.6},{:.6},{},{:.6},{:.6},{:.6},{:.6},{},{},{:.6e}",
+                    r.axial_strain,
+                    r.axial_stress,
+                    row.size,
+                    row.position.x,
+                    row.position.y,
+                    row.eq21,
+                    row.love_weber,
+                    row.members,
+                    u8::from(row.cut),
+                    row.shear
                 );
             }
         }
         std::fs::write(out.join("rve_study.csv"), csv)?;
+        // RVE3 and RVE5 at every output from stage 1 to stage 3: how a dip develops.
+        let mut history = String::from(
+            "axial_strain,axial_stress_over_q,rve,y_m,sigma_yy_eq21_over_mean,\
+             sigma_yy_love_weber_over_mean,shear_strain\n",
+        );
+        for i in stages[0]..=stages[2] {
+            for row in profiles[i].iter().filter(|row| row.size <= 5.0) {
+                let _ = writeln!(
+                    history,
+                    "{:.6},{:.6},{},{:.6},{:.6},{:.6},{:.6e}",
+                    records[i].axial_strain,
+                    records[i].axial_stress,
+                    row.size,
+                    row.position.y,
+                    row.eq21,
+                    row.love_weber,
+                    row.shear
+                );
+            }
+        }
+        std::fs::write(out.join("rve_study_history.csv"), history)?;
         let colours = ["#c0392b", "#e67e22", "#27ae60", "#2471a3", "#7d3c98"];
-        for (stage, strain, rows) in stages {
-            let curves: Vec<Vec<(f64, f64)>> = RVE_SIZES
-                .iter()
-                .map(|&n| {
-                    let mut pts: Vec<(f64, f64)> = rows
-                        .iter()
-                        .filter(|r| r[0] == n)
-                        .map(|r| (100.0 * r[2], r[3]))
-                        .collect();
-                    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    pts
-                })
-                .collect();
-            let names: Vec<String> = RVE_SIZES.iter().map(|n| format!("RVE{n}")).collect();
-            let series: Vec<svg::Series<'_>> = curves
-                .iter()
-                .zip(&names)
-                .zip(colours)
-                .filter(|((c, _), _)| !c.is_empty())
-                .map(|((c, name), colour)| svg::Series {
-                    name,
-                    points: c,
-                    color: colour,
-                })
-                .collect();
-            let title = format!(
-                "stage {stage} (ε₁ = {:.2} %): σ_yy along the centre line",
-                100.0 * strain
-            );
-            std::fs::write(
-                out.join(format!("rve_study_stage{stage}.svg")),
-                svg::line_plot(&title, "height y (cm)", "σ_yy / σ̄ (platens)", &series),
-            )?;
+        let names: Vec<String> = RVE_SIZES.iter().map(|n| format!("RVE{n}")).collect();
+        // File name, title, value.
+        type Average = (&'static str, &'static str, fn(&RveRow) -> f64);
+        let averages: [Average; 2] = [
+            ("rve_study_stage", "eq. 21", |r| r.eq21),
+            ("rve_study_love_weber_stage", "Love–Weber", |r| {
+                r.love_weber
+            }),
+        ];
+        for (k, &i) in stages[..3].iter().enumerate() {
+            let (r, rows) = (&records[i], &profiles[i]);
+            for (file, average, value) in averages {
+                let curves: Vec<Vec<(f64, f64)>> = RVE_SIZES
+                    .iter()
+                    .map(|&n| {
+                        let mut pts: Vec<(f64, f64)> = rows
+                            .iter()
+                            .filter(|row| row.size == n)
+                            .map(|row| (100.0 * row.position.y, value(row)))
+                            .collect();
+                        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        pts
+                    })
+                    .collect();
+                let series: Vec<svg::Series<'_>> = curves
+                    .iter()
+                    .zip(&names)
+                    .zip(colours)
+                    .filter(|((c, _), _)| !c.is_empty())
+                    .map(|((c, name), colour)| svg::Series {
+                        name,
+                        points: c,
+                        color: colour,
+                    })
+                    .collect();
+                let title = format!(
+                    "stage {} (ε₁ = {:.2} %, σ₁/q = {:.3}): σ_yy by {average} along the centre line",
+                    k + 1,
+                    100.0 * r.axial_strain,
+                    r.axial_stress
+                );
+                std::fs::write(
+                    out.join(format!("{file}{}.svg", k + 1)),
+                    svg::line_plot(&title, "height y (cm)", "σ_yy / σ̄ (platens)", &series),
+                )?;
+            }
         }
         Ok(())
     }

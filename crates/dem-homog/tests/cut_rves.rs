@@ -26,7 +26,7 @@ fn loaded_box(n: usize, a: f64, sigma: DMat2) -> Snapshot {
     let mut s = Snapshot::at_rest(&centres, &vec![d; centres.len()]).unwrap();
     s.thickness = 0.1;
     let t = s.thickness;
-    for k in 0..n * n {
+    for (k, &c) in centres.iter().enumerate() {
         let (i, j) = (k % n, k / n);
         // Inner faces to the right and above.
         for (di, dj, other) in [(1, 0, k + 1), (0, 1, k + n)] {
@@ -34,7 +34,7 @@ fn loaded_box(n: usize, a: f64, sigma: DMat2) -> Snapshot {
                 let normal = DVec2::new(di as f64, dj as f64);
                 s.contacts.push(ContactForce {
                     pair: [k as u32, other as u32],
-                    point: centres[k] + 0.5 * a * normal,
+                    point: c + 0.5 * a * normal,
                     force_on_j: -(sigma * normal) * a * t,
                 });
             }
@@ -50,7 +50,7 @@ fn loaded_box(n: usize, a: f64, sigma: DMat2) -> Snapshot {
             if on_edge {
                 s.external.push(ExternalForce {
                     particle: k as u32,
-                    point: centres[k] + 0.5 * a * normal,
+                    point: c + 0.5 * a * normal,
                     force: (sigma * normal) * a * t,
                 });
             }
