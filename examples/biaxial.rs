@@ -222,10 +222,12 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         .dt(DT)
         .build()?;
     println!(
-        "biaxial: {} Voronoi particles, {} m × {} m, q = {Q:e} Pa, Δt = {DT:e} s, {} threads",
+        "biaxial: {} Voronoi particles, {} m × {} m, q = {Q:e} Pa, Δt = {DT:e} s (estimate: {}), \
+         {} threads",
         sim.particle_count(),
         o.width,
         o.height,
+        sim.stable_dt(),
         rayon_threads()
     );
     draw(

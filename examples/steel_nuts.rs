@@ -178,11 +178,13 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         .dt(DT)
         .build()?;
     println!(
-        "steel_nuts: {} nuts ({:.1} cm × {:.1} cm) on a plate, platen speed {:e} m/s, Δt = {DT:e} s, {:.1} s to go",
+        "steel_nuts: {} nuts ({:.1} cm × {:.1} cm) on a plate, platen speed {:e} m/s, Δt = {DT:e} s \
+         (estimate: {}), {:.1} s to go",
         sim.particle_count(),
         width * 1e2,
         height * 1e2,
         o.speed,
+        sim.stable_dt(),
         o.time
     );
     let view = View {
