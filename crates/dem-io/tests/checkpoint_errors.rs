@@ -125,7 +125,8 @@ fn a_future_version_is_unsupported() {
         "{err}"
     );
     assert!(
-        err.to_string().contains("version 2 is not supported"),
+        err.to_string()
+            .contains(&format!("version {} is not supported", FORMAT_VERSION + 1)),
         "{err}"
     );
 }
