@@ -315,7 +315,8 @@ pub struct BeamDeformation {
 
 /// The rest state and stiffness of one beam (private to the crate). Read through serde
 /// (a saved bond), it is checked: a finite chord whose length is the stored L₀ > 0,
-/// finite angles, positive height and axial stiffness, finite bending stiffnesses and
+/// finite angles of at most 1e9 rad, positive height and axial stiffness, finite bending
+/// stiffnesses and
 /// Φ ≥ 0 (a beam of length 0 would give NaN forces).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "BeamData", into = "BeamData")]
@@ -380,6 +381,9 @@ impl TryFrom<BeamData> for Beam {
         }
         for a in d.angles {
             InvalidValue::finite(OWNER, "angles", a)?;
+            if a.abs() > MAX_REST_ANGLE {
+                return Err(InvalidValue::new(OWNER, "angles", a, MAX_REST_ANGLE_REASON).into());
+            }
         }
         InvalidValue::positive(OWNER, "height", d.height)?;
         InvalidValue::positive(OWNER, "axial stiffness", d.axial)?;
@@ -420,6 +424,9 @@ impl Beam {
         for a in geometry.angles {
             if !a.is_finite() {
                 return Err(InvalidValue::new(model, "angles", a, "must be finite").into());
+            }
+            if a.abs() > MAX_REST_ANGLE {
+                return Err(InvalidValue::new(model, "angles", a, MAX_REST_ANGLE_REASON).into());
             }
         }
         let ei = elasticity.youngs_modulus * section.inertia;
@@ -546,6 +553,12 @@ impl Beam {
 pub(crate) fn end_forces(e: DVec2, l: f64, n: f64, m: [f64; 2]) -> (DVec2, [f64; 2]) {
     (-n * e + (m[0] + m[1]) / l * e.perp(), [-m[0], -m[1]])
 }
+
+/// The largest magnitude of a rest angle φ₀ (rad): beyond it the fractional turn that
+/// [`wrap`] keeps is lost to round-off (the spacing of f64 near 1e9 is 1.2e-7 rad; near
+/// 1e16 it is a whole radian), and a saved bond with φ₀ = 4e223 gave NaN forces.
+pub(crate) const MAX_REST_ANGLE: f64 = 1e9;
+const MAX_REST_ANGLE_REASON: &str = "must be at most 1e9 rad in magnitude (beyond it the angle's fraction of a turn is lost to round-off)";
 
 /// Wraps an angle into (−π, π] without touching small angles (no round-off for them).
 #[inline]

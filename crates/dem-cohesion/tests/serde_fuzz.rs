@@ -275,3 +275,15 @@ fn interface_bond_with_too_many_points_is_refused_or_harmless() {
         }
     }
 }
+
+/// The bond the fuzzer found: a rest angle of 4e223 rad, finite but beyond what a turn
+/// can be told from round-off, gave NaN forces. It is refused, naming the angles.
+#[test]
+fn a_rest_angle_beyond_round_off_is_refused() {
+    let json = r#"{"beam":{"angles":[4.431626601248627e+223,0.0],"axial":280000.0,"bending":[41374.57044673539,-5292.096219931269],"chord":[1.0,0.0],"height":1.0,"length":1.0,"shear_parameter":2.8799999999999994},"broken":false,"damage":0.8942769768457843,"dissipated":1.3771865443425086,"max_equivalent_strain":0.010000000000000009,"parameters":{"damage_strain":0.0011,"elasticity":{"shear_modulus":116666.66666666667,"youngs_modulus":280000.0},"failure_strain":0.23}}"#;
+    let err = serde_json::from_str::<dem_cohesion::DamageBeamBond>(json).unwrap_err();
+    assert!(err.to_string().contains("angles"), "{err}");
+    // The same bond with a rest angle of 1e3 rad is read.
+    let ok = json.replace("4.431626601248627e+223", "1000.0");
+    assert!(serde_json::from_str::<dem_cohesion::DamageBeamBond>(&ok).is_ok());
+}
