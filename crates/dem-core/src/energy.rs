@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bodies::Bodies;
 use crate::contacts::PairResult;
+use crate::forces::point_velocity;
 use crate::particle::free_part;
 
 /// Energies and works since the start, updated every step, so that the balance can be
@@ -184,10 +185,8 @@ impl EnergyBook {
             kinetic += 0.5 * (m * (v.x * v.x + v.y * v.y) + th * v.z * v.z);
         }
         let (mut elastic, mut damping, mut friction) = (0.0, 0.0, 0.0);
-        let point_velocity = |i: u32, p: DVec2| {
-            let (d, c) = (&s.dofs[i as usize], s.centres[i as usize]);
-            DVec2::new(d.v.x, d.v.y) + d.v.z * (p - c).perp()
-        };
+        let velocity_at =
+            |i: u32, p: DVec2| point_velocity(&s.dofs[i as usize], s.centres[i as usize], p);
         for (kind, (results, pairs)) in s.contacts.iter().zip(s.pairs).enumerate() {
             for (r, &[i, j]) in results.iter().zip(pairs) {
                 if !r.active {
@@ -197,11 +196,11 @@ impl EnergyBook {
                 friction += r.friction_power;
                 if r.damping_power != 0.0 {
                     let other = if kind == 0 {
-                        point_velocity(j, r.point)
+                        velocity_at(j, r.point)
                     } else {
                         s.wall_velocities[j as usize]
                     };
-                    let v_n = (other - point_velocity(i, r.point)).dot(r.normal);
+                    let v_n = (other - velocity_at(i, r.point)).dot(r.normal);
                     damping += dashpot_power_at_end(r, v_n);
                 }
             }

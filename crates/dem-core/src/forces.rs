@@ -24,12 +24,18 @@ pub(crate) struct Frame<'a> {
     pub dt: f64,
 }
 
+/// Velocity at the world point `p` of a rigid body with degrees of freedom `d` and centre
+/// `centre`: v + ω × (p − centre).
+#[inline]
+pub(crate) fn point_velocity(d: &Dof, centre: DVec2, p: DVec2) -> DVec2 {
+    DVec2::new(d.v.x, d.v.y) + d.v.z * (p - centre).perp()
+}
+
 impl Frame<'_> {
     /// Velocity of body `i` at the world point `p`.
     #[inline]
     fn point_velocity(&self, i: usize, p: DVec2) -> DVec2 {
-        let d = &self.dofs[i];
-        DVec2::new(d.v.x, d.v.y) + d.v.z * (p - self.placement.centres[i]).perp()
+        point_velocity(&self.dofs[i], self.placement.centres[i], p)
     }
 
     /// The contact of particles `i < j`: overlap (warm-started from `cache`), pair
