@@ -165,6 +165,7 @@ impl<S> ContactSet<S> {
                     r.energy,
                     r.damping_power,
                     r.friction_power,
+                    r.normal_velocity,
                 ],
             )?;
         }
