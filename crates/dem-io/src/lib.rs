@@ -93,6 +93,12 @@ mod error;
 pub mod timeseries;
 pub mod vtk;
 
+/// The Rust code of the new user's guide (`docs/guide.md`), compiled as doctests so that it
+/// stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/guide.md")]
+pub struct UserGuide;
+
 use std::path::Path;
 
 use dem_core::cohesion::CohesionModel;
