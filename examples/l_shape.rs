@@ -16,6 +16,17 @@
 //!   --unchecked-dt     build past the step check (Gear's estimate is just below the
 //!                      paper's Δt; the run guard stays on)
 //!   --out DIR          output folder (default out/l_shape)
+//!   --beam-damping B   a dashpot in every beam along its chord, stiffness-proportional:
+//!                      c = B·EA/L, B in s (default 0: no damping); B = 2e-6 s is about
+//!                      the largest that velocity Verlet runs stably at Δt = 1e-6 s
+//!   --loaded-edge E    `clamped` (default): the loaded particles move straight up with
+//!                      x and rotation held; `free`: only their vertical speed is
+//!                      prescribed (x and rotation free, so the arm's end can turn)
+//!   --support S        `clamped` (default): the foot's particles are fixed; `slide`:
+//!                      only their vertical motion is held (x and rotation free)
+//!   --section          also write `section.csv`: the forces across a cut through the
+//!                      leg along the crack, split into beams and contacts, and the
+//!                      contacts between particles whose beam has broken
 //! ```
 //!
 //! Geometry: the 50 cm × 50 cm square with its lower-right 25 cm × 25 cm quadrant removed,
@@ -35,13 +46,24 @@
 //! the crack pattern at four stages (Fig. 25): `cracks_1.svg` just after the first beams
 //! break, `cracks_2.svg` and `cracks_3.svg` a third and two thirds of the way (in
 //! displacement) from there to the end, `cracks_4.svg` at the end. The run prints its progress with the elapsed time.
+//!
+//! With `--section`, `section.csv` (every 50 steps) gives the vertical force that the part
+//! above the cut (the straight line from the re-entrant corner (25, 25) cm to (0, 30) cm on
+//! the left edge, close to the crack of the default run, and the whole arm) receives from
+//! the part below, as the load it carries: by intact beams and by contacts across the cut
+//! (their sum is the load less the upper part's inertia), with their counts, and the
+//! contacts between particles whose beam has broken, with the force they carry.
 
 mod common;
 
 use common::cli::{self, Args, group};
 use common::svg;
 use dem_core::bonds_from_adjacency;
-use dem_core::cohesion::{BondStatus, BrittleBeam, BrittleBeamParameters};
+use dem_core::cohesion::{
+    BondGeometry, BondKinematics, BondResponse, BondStatus, BondStiffness, BrittleBeam,
+    BrittleBeamParameters, CohesionError,
+};
+use dem_core::contact::ContactPair;
 use dem_core::integrate::GearPc5Damped;
 use dem_core::mesh::{Outline, Quadrant, RandomLattice, SharedEdge};
 use dem_core::prelude::*;
@@ -58,6 +80,10 @@ struct Options {
     gear: bool,
     unchecked_dt: bool,
     out: PathBuf,
+    beam_damping: f64,
+    free_loaded_edge: bool,
+    sliding_support: bool,
+    section: bool,
 }
 
 fn options() -> Result<Options, String> {
@@ -70,6 +96,10 @@ fn options() -> Result<Options, String> {
         gear: false,
         unchecked_dt: false,
         out: PathBuf::from("out/l_shape"),
+        beam_damping: 0.0,
+        free_loaded_edge: false,
+        sliding_support: false,
+        section: false,
     };
     let mut args = Args::new();
     while let Some(flag) = args.flag() {
@@ -82,11 +112,28 @@ fn options() -> Result<Options, String> {
             "--gear" => o.gear = true,
             "--unchecked-dt" => o.unchecked_dt = true,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
+            "--beam-damping" => o.beam_damping = args.positive(&flag)?,
+            "--loaded-edge" => {
+                o.free_loaded_edge = match args.value(&flag)?.as_str() {
+                    "clamped" => false,
+                    "free" => true,
+                    v => return Err(format!("--loaded-edge is clamped or free, got {v}")),
+                }
+            }
+            "--support" => {
+                o.sliding_support = match args.value(&flag)?.as_str() {
+                    "clamped" => false,
+                    "slide" => true,
+                    v => return Err(format!("--support is clamped or slide, got {v}")),
+                }
+            }
+            "--section" => o.section = true,
             other => {
                 return Err(cli::unknown(
                     other,
                     "usage: l_shape [--spacing S] [--speed V] [--displacement D] [--seed N] \
-                     [--dt T] [--gear] [--unchecked-dt] [--out DIR]",
+                     [--dt T] [--gear] [--unchecked-dt] [--out DIR] [--beam-damping B] \
+                     [--loaded-edge clamped|free] [--support clamped|slide] [--section]",
                 ));
             }
         }
@@ -107,7 +154,49 @@ const CORNER: f64 = 0.25;
 const RAMP_TIME: f64 = 2e-3;
 
 type Law = Composite<TillemansHerrmann, ViscousCoulomb>;
-type Sim<I> = Simulation<Law, BrittleBeam, I>;
+type Sim<M, I> = Simulation<Law, M, I>;
+
+/// The brittle beam with a dashpot along its chord: force on j −c·(v_j − v_i)·e e, with
+/// c = β·EA/L of the beam (stiffness-proportional damping of its axial mode), until the
+/// beam breaks. A rigid rotation of the pair moves the centres across the chord, so it is
+/// not damped.
+struct DampedBeam {
+    beam: BrittleBeam,
+    /// β (s).
+    beta: f64,
+    /// Young's modulus of the beams (Pa).
+    young: f64,
+}
+
+impl CohesionModel for DampedBeam {
+    /// The beam and its dashpot constant c (N·s/m).
+    type Bond = (<BrittleBeam as CohesionModel>::Bond, f64);
+
+    fn bond(&self, g: &BondGeometry) -> Result<Self::Bond, CohesionError> {
+        let length = (g.centres[1] - g.centres[0]).length();
+        let area = (g.edge[1] - g.edge[0]).length() * g.thickness;
+        Ok((self.beam.bond(g)?, self.beta * self.young * area / length))
+    }
+
+    fn bond_force(&self, bond: &mut Self::Bond, k: &BondKinematics) -> BondResponse {
+        let mut r = self.beam.bond_force(&mut bond.0, k);
+        if r.status != BondStatus::Broken {
+            let e = (k.position[1] - k.position[0]).normalize_or_zero();
+            let vn = (k.velocity[1] - k.velocity[0]).dot(e);
+            r.force_on_j -= bond.1 * vn * e;
+            r.dissipation_power += bond.1 * vn * vn;
+        }
+        r
+    }
+
+    fn contact_while_bonded(&self) -> bool {
+        self.beam.contact_while_bonded()
+    }
+
+    fn tangent_stiffness(&self, bond: &Self::Bond, k: &BondKinematics) -> BondStiffness {
+        self.beam.tangent_stiffness(&bond.0, k)
+    }
+}
 
 /// One row of the load–displacement record.
 #[derive(Clone, Copy)]
@@ -139,15 +228,33 @@ fn main() {
 }
 
 fn run(o: &Options) -> Result<(), DemError> {
-    if o.gear {
-        simulate(o, GearPc5Damped)
+    let beam = BrittleBeam::new(BrittleBeamParameters::l_shape());
+    if o.beam_damping > 0.0 {
+        let model = DampedBeam {
+            beam,
+            beta: o.beam_damping,
+            young: BrittleBeamParameters::l_shape()
+                .elasticity()
+                .youngs_modulus(),
+        };
+        if o.gear {
+            simulate(o, GearPc5Damped, model)
+        } else {
+            simulate(o, VelocityVerlet, model)
+        }
+    } else if o.gear {
+        simulate(o, GearPc5Damped, beam)
     } else {
-        simulate(o, VelocityVerlet)
+        simulate(o, VelocityVerlet, beam)
     }
 }
 
-/// The test with `integrator`.
-fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
+/// The test with `integrator` and the beams of `model`.
+fn simulate<I: Integrator, M: CohesionModel>(
+    o: &Options,
+    integrator: I,
+    model: M,
+) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
     let started = Instant::now();
     let outline = Outline::l_shape(
@@ -157,7 +264,6 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         Quadrant::LowerRight,
     )?;
     let specimen = RandomLattice::new(o.spacing, 1.0, o.seed)?.build(&outline)?;
-    let model = BrittleBeam::new(BrittleBeamParameters::l_shape());
     let bonds = bonds_from_adjacency(&model, &specimen, 1.0)?;
     let (fixed, loaded) = (group(&specimen, "bottom")?, group(&specimen, "right")?);
     let law: Law = Composite::new(
@@ -170,12 +276,12 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         .map(|c| Particle::new(c.polygon.clone(), c.pose(), 5000.0));
     let builder = Simulation::builder(law)
         .particles(particles)
-        .motion(&fixed, Motion::Fixed)
-        .motion(&loaded, lift(0.0))
+        .motion(&fixed, support(o.sliding_support))
+        .motion(&loaded, lift(0.0, o.free_loaded_edge))
         .cohesion(model, bonds)
         .integrator(integrator)
         .dt(o.dt);
-    let mut sim: Sim<I> = if o.unchecked_dt {
+    let mut sim: Sim<M, I> = if o.unchecked_dt {
         builder.unchecked_dt().build()?
     } else {
         builder.build()?
@@ -204,7 +310,7 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         kind,
     };
     let y0: Vec<f64> = loaded.iter().map(|&i| sim.position(i as usize).y).collect();
-    let displacement = |sim: &Sim<I>| {
+    let displacement = |sim: &Sim<M, I>| {
         loaded
             .iter()
             .zip(&y0)
@@ -213,8 +319,20 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
             / loaded.len() as f64
     };
     // The force the loaded particles exert on the specimen: minus the force on them.
-    let load = |sim: &Sim<I>| -loaded.iter().map(|&i| sim.force(i as usize).y).sum::<f64>();
+    let load = |sim: &Sim<M, I>| -loaded.iter().map(|&i| sim.force(i as usize).y).sum::<f64>();
 
+    // The cut of `--section`: a particle is above it when its centre lies above the line
+    // from the re-entrant corner (25, 25) cm to (0, 30) cm.
+    let above: Vec<bool> = specimen
+        .cells()
+        .iter()
+        .map(|c| c.centroid.y > CORNER + 0.05 * (CORNER - c.centroid.x) / CORNER)
+        .collect();
+    let mut broken_pairs = std::collections::HashSet::new();
+    let mut section = String::from(
+        "time_s,displacement_m,load_N_per_m,cut_beams,cut_beam_load_N_per_m,cut_contacts,\
+         cut_contact_load_N_per_m,crack_contacts,crack_contact_force_N_per_m\n",
+    );
     let mut records: Vec<Record> = Vec::new();
     let mut cracks: Vec<Crack> = Vec::new();
     let mut csv = String::from("time_s,displacement_m,load_N_per_m,broken_beams,kinetic_J\n");
@@ -233,13 +351,14 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
     loop {
         if sim.time() <= RAMP_TIME + o.dt {
             let v = o.speed * (sim.time() / RAMP_TIME).min(1.0);
-            sim.set_motion(&loaded, lift(v))?;
+            sim.set_motion(&loaded, lift(v, o.free_loaded_edge))?;
         }
         sim.step()?;
         step += 1;
         let u = displacement(&sim);
         for e in sim.bond_events() {
             if e.status == BondStatus::Broken {
+                broken_pairs.insert(sorted(e.pair));
                 cracks.push(Crack {
                     time: sim.time(),
                     displacement: u,
@@ -287,6 +406,16 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
                 });
                 next_frame += 1e-4;
             }
+            if o.section {
+                let _ = writeln!(
+                    section,
+                    "{:.7},{:.9e},{:.9e},{}",
+                    r.time,
+                    r.displacement,
+                    r.load,
+                    cut_forces(&sim, &above, &broken_pairs)
+                );
+            }
             records.push(r);
             if u >= next_report || done {
                 println!(
@@ -328,6 +457,9 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         )?;
     }
     std::fs::write(o.out.join("load_displacement.csv"), &csv)?;
+    if o.section {
+        std::fs::write(o.out.join("section.csv"), &section)?;
+    }
     let mut crack_csv = String::from("time_s,displacement_m,i,j,x_m,y_m\n");
     for c in &cracks {
         let m = drawing
@@ -384,11 +516,75 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
     Ok(())
 }
 
-/// The loaded edge's motion: straight up at `v`, no sideways motion, no rotation.
-fn lift(v: f64) -> Motion {
-    Motion::Prescribed {
-        velocity: DVec2::new(0.0, v),
-        angular_velocity: 0.0,
+fn sorted([i, j]: [u32; 2]) -> [u32; 2] {
+    [i.min(j), i.max(j)]
+}
+
+/// The columns of `section.csv` after the load: the beams across the cut and the vertical
+/// load they carry (minus the vertical force on the particles above the cut from those
+/// below), the same for the contacts across the cut, then the contacts between particles
+/// whose beam has broken and the sum of their forces' magnitudes.
+fn cut_forces<M: CohesionModel, I: Integrator>(
+    sim: &Sim<M, I>,
+    above: &[bool],
+    broken: &std::collections::HashSet<[u32; 2]>,
+) -> String {
+    // The force on the upper particle of a pair, given the force on j.
+    let on_upper = |[_, j]: [u32; 2], f: DVec2| if above[j as usize] { f } else { -f };
+    let (mut beams, mut beam_load) = (0usize, 0.0);
+    for b in sim.bonds() {
+        let [i, j] = b.pair;
+        if above[i as usize] != above[j as usize] {
+            beams += 1;
+            beam_load -= on_upper(b.pair, b.force).y;
+        }
+    }
+    let (mut contacts, mut contact_load) = (0usize, 0.0);
+    let (mut crack_contacts, mut crack_force) = (0usize, 0.0);
+    for c in sim.contacts() {
+        if let ContactPair::Particles(i, j) = c.pair {
+            if above[i as usize] != above[j as usize] {
+                contacts += 1;
+                contact_load -= on_upper([i, j], c.force).y;
+            }
+            if broken.contains(&sorted([i, j])) {
+                crack_contacts += 1;
+                crack_force += c.force.length();
+            }
+        }
+    }
+    format!(
+        "{beams},{beam_load:.6e},{contacts},{contact_load:.6e},{crack_contacts},{crack_force:.6e}"
+    )
+}
+
+/// The loaded edge's motion: straight up at `v`, no sideways motion, no rotation; with
+/// `free`, only the vertical speed.
+fn lift(v: f64, free: bool) -> Motion {
+    if free {
+        Motion::Partial {
+            x: None,
+            y: Some(v),
+            rotation: None,
+        }
+    } else {
+        Motion::Prescribed {
+            velocity: DVec2::new(0.0, v),
+            angular_velocity: 0.0,
+        }
+    }
+}
+
+/// The foot's particles: fixed, or with `slide` held vertically only.
+fn support(slide: bool) -> Motion {
+    if slide {
+        Motion::Partial {
+            x: None,
+            y: Some(0.0),
+            rotation: None,
+        }
+    } else {
+        Motion::Fixed
     }
 }
 
@@ -418,9 +614,9 @@ impl Drawing<'_> {
     /// The particles in their current places, supports dark blue, the loaded edge dark
     /// red, and every broken beam as a black stroke along the edge the two particles
     /// shared, carried with the first particle of the pair.
-    fn draw<I: Integrator>(
+    fn draw<M: CohesionModel, I: Integrator>(
         &self,
-        sim: &Sim<I>,
+        sim: &Sim<M, I>,
         frame: &Frame,
         cracks: &[Crack],
         path: &Path,
