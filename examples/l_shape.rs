@@ -24,6 +24,8 @@
 //!                      prescribed (x and rotation free, so the arm's end can turn)
 //!   --support S        `clamped` (default): the foot's particles are fixed; `slide`:
 //!                      only their vertical motion is held (x and rotation free)
+//!   --hold-after-break T  stop the loaded edge when the first beam breaks and run T s
+//!                      more with it held (the crack at a fixed displacement)
 //!   --section          also write `section.csv`: the forces across a cut through the
 //!                      leg along the crack, split into beams and contacts, and the
 //!                      contacts between particles whose beam has broken
@@ -84,6 +86,7 @@ struct Options {
     free_loaded_edge: bool,
     sliding_support: bool,
     section: bool,
+    hold_after_break: Option<f64>,
 }
 
 fn options() -> Result<Options, String> {
@@ -100,6 +103,7 @@ fn options() -> Result<Options, String> {
         free_loaded_edge: false,
         sliding_support: false,
         section: false,
+        hold_after_break: None,
     };
     let mut args = Args::new();
     while let Some(flag) = args.flag() {
@@ -128,12 +132,14 @@ fn options() -> Result<Options, String> {
                 }
             }
             "--section" => o.section = true,
+            "--hold-after-break" => o.hold_after_break = Some(args.positive(&flag)?),
             other => {
                 return Err(cli::unknown(
                     other,
                     "usage: l_shape [--spacing S] [--speed V] [--displacement D] [--seed N] \
                      [--dt T] [--gear] [--unchecked-dt] [--out DIR] [--beam-damping B] \
-                     [--loaded-edge clamped|free] [--support clamped|slide] [--section]",
+                     [--loaded-edge clamped|free] [--support clamped|slide] [--section] \
+                     [--hold-after-break T]",
                 ));
             }
         }
@@ -348,6 +354,8 @@ fn simulate<I: Integrator, M: CohesionModel>(
     let mut next_frame = 0.0;
     let mut next_report = 0.0;
     let mut step = 0u64;
+    // With `--hold-after-break`: when the edge was stopped.
+    let mut held_at: Option<f64> = None;
     loop {
         if sim.time() <= RAMP_TIME + o.dt {
             let v = o.speed * (sim.time() / RAMP_TIME).min(1.0);
@@ -377,7 +385,20 @@ fn simulate<I: Integrator, M: CohesionModel>(
         let (sum, count) = window.fold((0.0, 0usize), |(s, n), f| (s + f, n + 1));
         let cut_through =
             sim.broken_bond_count() > 0 && count > 10 && sum / (count as f64) < 0.05 * peak.load;
-        let done = u >= o.displacement || cut_through;
+        if let (Some(hold), None) = (o.hold_after_break, held_at)
+            && !cracks.is_empty()
+        {
+            sim.set_motion(&loaded, lift(0.0, o.free_loaded_edge))?;
+            held_at = Some(sim.time());
+            println!(
+                "first beam broken at u = {:.4} mm: the edge stops for {} ms",
+                u * 1e3,
+                hold * 1e3
+            );
+        }
+        let held_out = matches!((o.hold_after_break, held_at),
+            (Some(hold), Some(t)) if sim.time() >= t + hold);
+        let done = u >= o.displacement || cut_through || held_out;
         if step.is_multiple_of(50) || done {
             let r = Record {
                 time: sim.time(),
