@@ -1,0 +1,106 @@
+//! The load–displacement curves of several `l_shape` runs in one chart, over a window of
+//! the displacement: the post-peak study of `docs/l-shape.md`.
+//!
+//! ```text
+//! cargo run --release --example chart_l_shape -- [--from MM] [--to MM] [--out FILE] NAME=DIR...
+//!   --from MM, --to MM  the displacement window in mm (default: all of every record)
+//!   --out FILE          the SVG to write (default docs/figures/l_shape_post_peak.svg)
+//!   NAME=DIR            a curve named NAME from DIR/load_displacement.csv (the output of
+//!                       `l_shape --out DIR`)
+//! ```
+
+mod common;
+
+use common::chart::COLORS;
+use common::cli::{self, Args};
+use common::svg;
+use dem_core::DemError;
+use std::path::PathBuf;
+
+struct Options {
+    from: f64,
+    to: f64,
+    out: PathBuf,
+    runs: Vec<(String, PathBuf)>,
+}
+
+fn options() -> Result<Options, String> {
+    let mut o = Options {
+        from: f64::NEG_INFINITY,
+        to: f64::INFINITY,
+        out: PathBuf::from("docs/figures/l_shape_post_peak.svg"),
+        runs: Vec::new(),
+    };
+    let mut args = Args::new();
+    while let Some(flag) = args.flag() {
+        match flag.as_str() {
+            "--from" => o.from = args.non_negative(&flag)?,
+            "--to" => o.to = args.positive(&flag)?,
+            "--out" => o.out = PathBuf::from(args.value(&flag)?),
+            run if !run.starts_with('-') && run.contains('=') => {
+                let (name, dir) = run.split_once('=').expect("contains '='");
+                o.runs.push((name.to_owned(), PathBuf::from(dir)));
+            }
+            other => {
+                return Err(cli::unknown(
+                    other,
+                    "usage: chart_l_shape [--from MM] [--to MM] [--out FILE] NAME=DIR...",
+                ));
+            }
+        }
+    }
+    if o.runs.is_empty() {
+        return Err("chart_l_shape: give at least one NAME=DIR".into());
+    }
+    Ok(o)
+}
+
+fn main() {
+    cli::main_with("chart_l_shape", options, run);
+}
+
+/// (displacement in mm, load in MN/m) of `dir/load_displacement.csv` within the window.
+fn curve(o: &Options, dir: &std::path::Path) -> Result<Vec<(f64, f64)>, DemError> {
+    let text = std::fs::read_to_string(dir.join("load_displacement.csv"))?;
+    let mut points = Vec::new();
+    for line in text.lines().skip(1) {
+        let mut cols = line.split(',').skip(1).map(str::parse::<f64>);
+        if let (Some(Ok(u)), Some(Ok(f))) = (cols.next(), cols.next()) {
+            let u = u * 1e3;
+            if u >= o.from && u <= o.to {
+                points.push((u, f * 1e-6));
+            }
+        }
+    }
+    Ok(points)
+}
+
+fn run(o: &Options) -> Result<(), DemError> {
+    let curves = o
+        .runs
+        .iter()
+        .map(|(_, dir)| curve(o, dir))
+        .collect::<Result<Vec<_>, _>>()?;
+    let series: Vec<svg::Series<'_>> = o
+        .runs
+        .iter()
+        .zip(&curves)
+        .enumerate()
+        .map(|(k, ((name, _), points))| svg::Series {
+            name,
+            points,
+            color: COLORS[k % COLORS.len()],
+        })
+        .collect();
+    std::fs::write(
+        &o.out,
+        svg::line_plot(
+            "L-shape test after the first break: load against displacement",
+            "displacement of the loaded edge (mm)",
+            "load (MN per m of thickness)",
+            &series,
+        ),
+    )?;
+    println!("wrote {}", o.out.display());
+    Ok(())
+}
