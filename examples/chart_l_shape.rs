@@ -5,6 +5,8 @@
 //! cargo run --release --example chart_l_shape -- [--from MM] [--to MM] [--out FILE] NAME=DIR...
 //!   --from MM, --to MM  the displacement window in mm (default: all of every record)
 //!   --out FILE          the SVG to write (default docs/figures/l_shape_post_peak.svg)
+//!   --line NAME=K       also a straight line through the origin, F = K·u, K in MN/m per
+//!                       mm, over the window (a secant stiffness)
 //!   NAME=DIR            a curve named NAME from DIR/load_displacement.csv (the output of
 //!                       `l_shape --out DIR`)
 //! ```
@@ -22,6 +24,7 @@ struct Options {
     to: f64,
     out: PathBuf,
     runs: Vec<(String, PathBuf)>,
+    lines: Vec<(String, f64)>,
 }
 
 fn options() -> Result<Options, String> {
@@ -30,6 +33,7 @@ fn options() -> Result<Options, String> {
         to: f64::INFINITY,
         out: PathBuf::from("docs/figures/l_shape_post_peak.svg"),
         runs: Vec::new(),
+        lines: Vec::new(),
     };
     let mut args = Args::new();
     while let Some(flag) = args.flag() {
@@ -37,6 +41,14 @@ fn options() -> Result<Options, String> {
             "--from" => o.from = args.non_negative(&flag)?,
             "--to" => o.to = args.positive(&flag)?,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
+            "--line" => {
+                let v = args.value(&flag)?;
+                let (name, k) = v
+                    .split_once('=')
+                    .ok_or(format!("--line is NAME=K, got {v}"))?;
+                let k: f64 = k.parse().map_err(|e| format!("--line {v}: {e}"))?;
+                o.lines.push((name.to_owned(), k));
+            }
             run if !run.starts_with('-') && run.contains('=') => {
                 let (name, dir) = run.split_once('=').expect("contains '='");
                 o.runs.push((name.to_owned(), PathBuf::from(dir)));
@@ -44,7 +56,8 @@ fn options() -> Result<Options, String> {
             other => {
                 return Err(cli::unknown(
                     other,
-                    "usage: chart_l_shape [--from MM] [--to MM] [--out FILE] NAME=DIR...",
+                    "usage: chart_l_shape [--from MM] [--to MM] [--out FILE] [--line NAME=K] \
+                     NAME=DIR...",
                 ));
             }
         }
@@ -76,17 +89,30 @@ fn curve(o: &Options, dir: &std::path::Path) -> Result<Vec<(f64, f64)>, DemError
 }
 
 fn run(o: &Options) -> Result<(), DemError> {
-    let curves = o
+    let mut curves = o
         .runs
         .iter()
         .map(|(_, dir)| curve(o, dir))
         .collect::<Result<Vec<_>, _>>()?;
-    let series: Vec<svg::Series<'_>> = o
+    // The lines span the displacements the curves cover.
+    let (lo, hi) = curves
+        .iter()
+        .flatten()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
+    for (_, k) in &o.lines {
+        curves.push(vec![(lo, k * lo), (hi, k * hi)]);
+    }
+    let names = o
         .runs
         .iter()
+        .map(|(n, _)| n)
+        .chain(o.lines.iter().map(|(n, _)| n));
+    let series: Vec<svg::Series<'_>> = names
         .zip(&curves)
         .enumerate()
-        .map(|(k, ((name, _), points))| svg::Series {
+        .map(|(k, (name, points))| svg::Series {
             name,
             points,
             color: COLORS[k % COLORS.len()],
