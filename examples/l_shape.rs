@@ -17,8 +17,9 @@
 //!                      paper's Δt; the run guard stays on)
 //!   --out DIR          output folder (default out/l_shape)
 //!   --beam-damping B   a dashpot in every beam along its chord, stiffness-proportional:
-//!                      c = B·EA/L, B in s (default 0: no damping); B = 2e-6 s is about
-//!                      the largest that velocity Verlet runs stably at Δt = 1e-6 s
+//!                      c = B·EA/L, B in s (default 0: no damping); 2e-6 s runs at
+//!                      Δt = 1e-6 s (ζ = 0.74 for the beams' axial mode; the damped
+//!                      Verlet limit ω·Δt ≤ 2(√(1+ζ²) − ζ) allows B up to about 3e-6 s)
 //!   --loaded-edge E    `clamped` (default): the loaded particles move straight up with
 //!                      x and rotation held; `free`: only their vertical speed is
 //!                      prescribed (x and rotation free, so the arm's end can turn)
