@@ -58,12 +58,11 @@
 
 mod common;
 
-use common::cli::{self, Args, group};
+use common::cli::{self, Args};
+use common::glued_nuts::{DT, GluedNuts, Law, glued_nuts, push};
 use common::svg;
-use dem_core::bonds_from_adjacency;
 use dem_core::cohesion::{DamageBeam, DamageBeamParameters};
 use dem_core::integrate::GearPc5Damped;
-use dem_core::mesh::glued_nut_specimen;
 use dem_core::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -117,13 +116,9 @@ fn options() -> Result<Options, String> {
     Ok(o)
 }
 
-/// Thickness of a nut (m): an M8 nut is 6.5 mm high.
-const THICKNESS: f64 = 6.5e-3;
-const DT: f64 = 1e-4;
 /// Time over which the upper row's speed ramps up (s).
 const RAMP_TIME: f64 = 0.1;
 
-type Law = Composite<FengOwen, CoulombSpring>;
 type Sim<I> = Simulation<Law, DamageBeam, I>;
 
 /// One row of the load–displacement record.
@@ -188,25 +183,12 @@ fn simulate_with<I: Integrator>(
     integrator: I,
 ) -> Result<Outcome, DemError> {
     let started = Instant::now();
-    let specimen = glued_nut_specimen()?;
-    let model = DamageBeam::new(glue);
-    let bonds = bonds_from_adjacency(&model, &specimen, THICKNESS)?;
-    let (top, bottom) = (group(&specimen, "top")?, group(&specimen, "bottom")?);
-    let law: Law = Composite::new(
-        FengOwen::new(1e10, o.damping)?,
-        CoulombSpring::new(2.9e6, 0.29)?,
-    );
-    let particles = specimen
-        .cells()
-        .iter()
-        .map(|c| Particle::new(c.polygon.clone(), c.pose(), 3300.0).with_thickness(THICKNESS));
-    let builder = Simulation::builder(law)
-        .particles(particles)
-        .motion(&bottom, push(0.0))
-        .motion(&top, push(0.0))
-        .cohesion(model, bonds)
-        .integrator(integrator)
-        .dt(DT);
+    let GluedNuts {
+        builder,
+        specimen,
+        top,
+        bottom,
+    } = glued_nuts(glue, o.damping, 0.0, integrator)?;
     let mut sim: Sim<I> = if o.unchecked_dt {
         builder.unchecked_dt().build()?
     } else {
@@ -477,13 +459,6 @@ fn study(o: &Options) -> Result<(), DemError> {
     Ok(())
 }
 
-/// The upper row's motion: down at `v`, sideways and rotation free.
-fn push(v: f64) -> Motion {
-    Motion::Partial {
-        x: None,
-        y: Some(-v),
-        rotation: None,
-    }
 }
 
 /// The view of the pictures: the specimen's box from the origin to `max`.

@@ -3,6 +3,7 @@
 
 pub mod chart;
 pub mod cli;
+pub mod glued_nuts;
 pub mod honeycomb;
 pub mod pile;
 pub mod svg;

@@ -73,6 +73,17 @@ pub mod scene;
 use std::path::{Path, PathBuf};
 
 pub use error::SceneError;
+/// The most particles a scene file's specimen may ask for (10⁷), estimated from the
+/// generator's parameters before anything is built; beyond it the scene is refused with
+/// the key.
+///
+/// ```
+/// let text = dem_cli::DEFAULT_SCENE.replace("count = 120\n", "count = 20000000\n");
+/// let err = dem_cli::SceneFile::parse(&text, None).unwrap().check().unwrap_err();
+/// assert!(err.to_string().contains("specimen.random_polygons.count"), "{err}");
+/// assert_eq!(dem_cli::MAX_PARTICLES, 1e7);
+/// ```
+pub use prepare::MAX_PARTICLES;
 pub use runner::{CheckReport, RunOptions, RunReport};
 
 use runner::{Job, Outcome, Output};

@@ -453,6 +453,28 @@ fn run(r: &RunSpec) -> Result<(Option<f64>, f64, Length), SceneError> {
 
 type Made = (Vec<Particle>, Option<Specimen>, &'static str);
 
+/// The most particles a scene file's specimen may ask for ([`crate::MAX_PARTICLES`]): 10⁷, about 20 GB at the
+/// runner's 2 kB per particle (`docs/performance.md`). The count is estimated from the
+/// generator's parameters before anything is built, so that a typo (a spacing of 1e-6
+/// for 1e-2, a count with three zeros too many) is an error naming the key, not a run
+/// that asks for memory until the machine runs out. Larger specimens are built from Rust.
+pub const MAX_PARTICLES: f64 = 1e7;
+
+/// Refuses a specimen of about `particles` particles beyond [`MAX_PARTICLES`], under `key`.
+fn within_limit(key: String, value: f64, particles: f64) -> Result<(), SceneError> {
+    if particles.is_nan() || particles > MAX_PARTICLES {
+        return Err(SceneError::value(
+            key,
+            Some(value),
+            format!(
+                "the specimen would hold about {particles:.3e} particles; a scene file may \
+                 ask for at most {MAX_PARTICLES:e} (build larger ones from Rust)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 fn specimen(s: &SpecimenSpec, density: f64, thickness: f64) -> Result<Made, SceneError> {
     let from_cells = |specimen: Specimen, key| {
         let particles = specimen
@@ -476,6 +498,8 @@ fn specimen(s: &SpecimenSpec, density: f64, thickness: f64) -> Result<Made, Scen
                 .map_err(at(format!("{T}.height")))?;
             let outline =
                 Outline::rectangle(DVec2::ZERO, DVec2::new(w, h)).map_err(mesh_error(T))?;
+            // One cell per spacing² of the outline.
+            within_limit(format!("{T}.spacing"), l.spacing, (w / l.spacing) * (h / l.spacing))?;
             Ok(from_cells(
                 lattice.build(&outline).map_err(mesh_error(T))?,
                 T,
@@ -483,6 +507,11 @@ fn specimen(s: &SpecimenSpec, density: f64, thickness: f64) -> Result<Made, Scen
         }
         SpecimenSpec::Hexagons(h) => {
             const T: &str = "specimen.hexagons";
+            within_limit(
+                format!("{T}.lines"),
+                h.lines as f64,
+                h.lines as f64 * h.per_line as f64,
+            )?;
             let packing = HexagonPacking {
                 layout: match h.layout {
                     LayoutSpec::Rows => HexagonLayout::Rows,
@@ -522,6 +551,7 @@ fn random_polygons(
         }
     };
     count_at_least("count", r.count, 1)?;
+    within_limit(format!("{T}.count"), r.count as f64, r.count as f64)?;
     count_at_least("columns", r.columns, 1)?;
     count_at_least("min_vertices", r.min_vertices, 3)?;
     count_at_least("max_vertices", r.max_vertices, r.min_vertices)?;

@@ -53,7 +53,13 @@ pub fn verlet_stable_step(omega: f64, damping_rate: f64) -> f64 {
         return f64::NAN;
     }
     let (w, g) = (omega, damping_rate);
-    4.0 / (g + (g * g + 4.0 * w * w).sqrt())
+    let root = (g * g + 4.0 * w * w).sqrt();
+    if root.is_finite() {
+        4.0 / (g + root)
+    } else {
+        // Rates beyond 1e154 overflow the squares: the same root without them.
+        4.0 / (g + g.hypot(2.0 * w))
+    }
 }
 
 /// A 6 × 6 matrix.
@@ -162,7 +168,15 @@ const LOG_RHO_NOISE: f64 = 1e-12;
 
 /// Largest x in (0, ∞) with `stable(x)`, found by doubling from `guess` until unstable and
 /// then bisecting to a relative `1e-6`; infinite when nothing up to 1e12·guess is unstable.
+/// The bisection also stops when the midpoint is no longer between its ends: at steps
+/// near the bottom of the f64 range (a damping rate of 1e300 1/s, say) the relative
+/// tolerance is below the spacing of the numbers, and it would never be met (the scene
+/// fuzz test found that hang).
 fn largest_stable(guess: f64, stable: impl Fn(f64) -> bool) -> f64 {
+    if !(guess > 0.0) {
+        // Below the smallest f64: no step to offer.
+        return 0.0;
+    }
     let (mut lo, mut hi) = (0.0, guess);
     while stable(hi) {
         lo = hi;
@@ -173,6 +187,9 @@ fn largest_stable(guess: f64, stable: impl Fn(f64) -> bool) -> f64 {
     }
     while hi - lo > 1e-6 * hi {
         let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
         if stable(mid) {
             lo = mid;
         } else {
@@ -200,6 +217,11 @@ fn largest_stable(guess: f64, stable: impl Fn(f64) -> bool) -> f64 {
 /// assert!((h - 0.3130).abs() < 1e-4);
 /// let g = gear_spectral_step(GearPc5::ALPHA_VELOCITY, 0.0, 1.0);
 /// assert!((g - 0.163).abs() < 1e-3);
+/// // Absurd damping gives an absurdly small step, at once (not a hang).
+/// let tiny = gear_spectral_step(GearPc5::ALPHA_VELOCITY, 1.0, 1e300);
+/// assert!(tiny > 1e-302 && tiny < 1e-300, "{tiny}");
+/// let below = gear_spectral_step(GearPc5::ALPHA_VELOCITY, 1.0, 1e308);
+/// assert!(below >= 0.0 && below < 1e-307, "{below}");
 /// ```
 pub fn gear_spectral_step(alpha: [f64; 6], omega: f64, damping_rate: f64) -> f64 {
     gear_spectral_step_seeing(alpha, SEES_PREDICTED_VELOCITY, omega, damping_rate)
