@@ -645,6 +645,28 @@ impl NeighbourList {
         max
     }
 
+    /// The centres and radii of the last rebuild (empty before the first): the references
+    /// the displacements are measured from. Rebuilding from them gives the same pairs; from
+    /// them less some particles, the same pairs less those particles' (the pairs are an
+    /// exact function of each pair's centres and radii).
+    ///
+    /// # Example
+    /// ```
+    /// use dem_contact::neighbour::NeighbourList;
+    /// use glam::DVec2;
+    ///
+    /// # fn main() -> Result<(), dem_contact::neighbour::NeighbourError> {
+    /// let mut list = NeighbourList::new(0.1)?;
+    /// list.rebuild(&[DVec2::ZERO, DVec2::X], &[0.5, 0.5])?;
+    /// let (centres, radii) = list.reference();
+    /// assert_eq!((centres, radii), (&[DVec2::ZERO, DVec2::X][..], &[0.5, 0.5][..]));
+    /// # Ok(())
+    /// # }
+    /// ```
+    pub fn reference(&self) -> (&[DVec2], &[f64]) {
+        (&self.ref_centres, &self.ref_radii)
+    }
+
     /// Number of rebuilds so far.
     pub fn rebuild_count(&self) -> u64 {
         self.rebuild_count

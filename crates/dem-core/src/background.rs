@@ -152,6 +152,23 @@ impl PlateContacts {
 }
 
 impl PlateContacts {
+    /// Releases particle `i`'s springs (a removal): no force and no energy from then on, as
+    /// it stays at rest.
+    pub fn release(&mut self, i: usize) {
+        if self.plate.is_some() && self.stride > 0 {
+            self.state[i * self.stride..(i + 1) * self.stride].fill(DVec2::ZERO);
+            self.results[i] = PlateForce::default();
+        }
+    }
+
+    /// Puts back the springs of `saved`, a copy taken before a force pass that must not
+    /// advance them; the results stay.
+    pub fn restore_springs(&mut self, saved: Self) {
+        self.state = saved.state;
+    }
+}
+
+impl PlateContacts {
     /// After loading the plate contacts of particles with `shapes`: rebuilds the
     /// quadrature and checks the rest against it (one spring per quadrature point, one
     /// pressure and one result per particle, all finite, pressures ≥ 0).

@@ -147,6 +147,41 @@ impl<B: CohesionModel> BondSet<B> {
     }
 }
 
+impl<B: CohesionModel> BondSet<B> {
+    /// Breaks every bond of a particle flagged in `gone` (a removal), as a bond that fails
+    /// is broken: a [`BondStatus::Broken`] event at `step`, counted among the broken, its
+    /// bond removed. Returns the energy they held at the last step, `None` when there were
+    /// none.
+    pub fn break_bonds_of(&mut self, gone: &[bool], step: u64) -> Option<f64> {
+        let keep: Vec<bool> = (self.pairs.iter())
+            .map(|&[i, j]| !(gone[i as usize] || gone[j as usize]))
+            .collect();
+        if keep.iter().all(|&k| k) {
+            return None;
+        }
+        let mut released = 0.0;
+        for (k, _) in keep.iter().enumerate().filter(|(_, k)| !**k) {
+            released += self.responses[k].energy;
+            let (pair, status) = (self.pairs[k], BondStatus::Broken);
+            self.events.push(BondEvent { step, pair, status });
+        }
+        let before = self.pairs.len();
+        retain_flagged(&mut self.pairs, &keep);
+        retain_flagged(&mut self.data, &keep);
+        retain_flagged(&mut self.responses, &keep);
+        retain_flagged(&mut self.status, &keep);
+        self.broken += (before - self.pairs.len()) as u64;
+        Some(released)
+    }
+
+    /// Puts back the models' data of `saved`, a copy of this set taken before a force pass
+    /// that must not advance them (the same bonds); the responses stay.
+    pub fn restore_data(&mut self, saved: Self) {
+        debug_assert!(self.pairs == saved.pairs, "the same bonds");
+        self.data = saved.data;
+    }
+}
+
 /// The kinematics of the bonded pair `[i, j]` in the state `dofs`, with step `dt`.
 #[inline]
 pub(crate) fn kinematics([i, j]: [u32; 2], dofs: &[Dof], dt: f64) -> BondKinematics {

@@ -488,6 +488,7 @@ fn assemble<C: ContactLaw, B: CohesionModel, I: Integrator>(
         parallel: scene.parallel,
         check_dt: scene.check_dt,
         guard: None,
+        removals: Default::default(),
     };
     sim.check_dt(settled.dt)?;
     sim.start()?;

@@ -20,16 +20,16 @@
 //! displacements, velocities, reactions, servo integrals, where they were when listed);
 //! the background plate's springs, pressures and last results; gravity; the clock (Δt, t,
 //! steps); the energy ledger and its gravity reference; the run guard (limits, domain, the
-//! balance's reference and the largest energy seen); the settings (parallel, the Δt
-//! check). The results of the last step are saved because the views, the guard and the
+//! balance's reference and the largest energy seen, what to do with a particle that
+//! leaves); the removals' records; the settings (parallel, the Δt check). The results of the last step are saved because the views, the guard and the
 //! ledger read them between steps ([`Simulation::set_motion`] books them again).
 //!
 //! Rebuilt on loading, because they are exact functions of the saved data: the vertices
 //! about the centroid, the equal-area diameters and bounding radii (from the shapes); the
 //! neighbour list's grids and pairs (from the centres and radii of its last rebuild, which
 //! are saved, so it rebuilds at the same steps); the plate's quadrature (from the shapes);
-//! which candidate pairs the bonds switch off; the guard's particle areas, energy floor
-//! and whether the law balances; the rotated vertices (refreshed at the start of every
+//! which candidate pairs the bonds switch off; which particles are removed (from the
+//! records); the guard's particle areas, energy floor and whether the law balances; the rotated vertices (refreshed at the start of every
 //! step before they are read).
 //!
 //! ## Why a checkpoint type, and not serde on `Simulation`
@@ -47,7 +47,8 @@
 //! parameters, the bonds `[i, j]` with `i < j < n`, sorted and unique, Δt > 0, gravity
 //! finite), plus those of a state: every per-particle array has one entry per particle,
 //! every per-pair or per-bond array one per pair or bond, the candidate pairs are the ones
-//! the neighbour list gives, every pair names bodies that exist, every number the
+//! the neighbour list gives (over the live particles), every pair names bodies that exist
+//! and none a removed particle, a removed particle is fixed and at rest, every number the
 //! simulation owns is finite. The parameters of the laws and models are read through their
 //! own checks (their serde goes through their constructors). The per-contact, per-bond
 //! and per-particle states of the laws, models and integrators are generic and read as
@@ -94,6 +95,7 @@ use crate::contacts::ContactSet;
 use crate::energy::EnergyBook;
 use crate::guard::{Guard, energy_floor};
 use crate::particle::PRESCRIBED_ALL;
+use crate::removal::Removals;
 use crate::walls::Walls;
 use crate::{DemError, Simulation};
 
@@ -149,6 +151,7 @@ pub struct Checkpoint<C: ContactLaw, B: CohesionModel, I: Integrator> {
     parallel: bool,
     check_dt: bool,
     guard: Option<Guard>,
+    removals: Removals,
 }
 
 /// The particles' constants a checkpoint saves; the rest of [`Bodies`] follows from the
@@ -255,6 +258,7 @@ where
             parallel: self.parallel,
             check_dt: self.check_dt,
             guard: self.guard.clone(),
+            removals: self.removals.clone(),
         }
     }
 }
@@ -323,7 +327,10 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         c.walls.check_loaded()?;
         let mut plate = c.plate;
         plate.restore(&bodies.shapes)?;
-        check_neighbours(&c.neighbours, &bodies, &c.particle_contacts)?;
+        let mut removals = c.removals;
+        removals.restore(n, c.clock.steps)?;
+        check_removed(&removals, &bodies, &c.dofs, &c.wall_contacts, &c.bonds)?;
+        check_neighbours(&c.neighbours, n, &removals, &c.particle_contacts)?;
         c.particle_contacts
             .check_loaded("particle contacts", n, n, true)?;
         c.wall_contacts
@@ -360,6 +367,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             parallel: c.parallel,
             check_dt: c.check_dt,
             guard,
+            removals,
         };
         // Which candidate pairs the bonds switch off follows from both lists.
         sim.suppress_bonded_contacts();
@@ -395,20 +403,58 @@ fn check_bodies(b: &BodyData) -> Result<(), DemError> {
     Ok(())
 }
 
-/// Checks the neighbour list against the particles: built for them, with their radii, and
-/// listing the saved candidate pairs.
+/// Checks the removed particles: fixed and at rest, in no wall contact and no bond (their
+/// particle contacts are checked with the neighbour list's).
+fn check_removed<S: Default + Clone + Send, B: CohesionModel>(
+    removals: &Removals,
+    bodies: &Bodies,
+    dofs: &[Dof],
+    walls: &ContactSet<S>,
+    bonds: &BondSet<B>,
+) -> Result<(), DemError> {
+    if removals.is_empty() {
+        return Ok(());
+    }
+    for r in removals.records() {
+        let i = r.particle as usize;
+        if bodies.prescribed[i] != PRESCRIBED_ALL || dofs[i].v != DVec3::ZERO {
+            let reason = "a removed particle is fixed and at rest";
+            return Err(InvalidValue::new(OWNER, "removals", i as f64, reason).into());
+        }
+    }
+    let gone = |i: u32| removals.is_gone(i as usize);
+    let named = walls.pairs().iter().map(|p| p[0]);
+    if let Some(i) = named
+        .chain(bonds.pairs().iter().flatten().copied())
+        .find(|&i| gone(i))
+    {
+        let reason = "a removed particle is in a saved wall contact or bond";
+        return Err(InvalidValue::new(OWNER, "removals", f64::from(i), reason).into());
+    }
+    Ok(())
+}
+
+/// Checks the neighbour list against the particles: built for the live ones, and listing
+/// the saved candidate pairs.
 fn check_neighbours<S: Default + Clone + Send>(
     list: &NeighbourList,
-    bodies: &Bodies,
+    n: usize,
+    removals: &Removals,
     contacts: &ContactSet<S>,
 ) -> Result<(), DemError> {
-    let n = bodies.len();
     if !list.is_built() {
         let reason = "a started simulation has a built neighbour list";
         return Err(InvalidValue::new(OWNER, "neighbour list", 0.0, reason).into());
     }
-    length("neighbour list", list.particle_count(), n)?;
-    if list.pairs() != contacts.pairs() {
+    let live = if removals.is_empty() {
+        n
+    } else {
+        removals.live().len()
+    };
+    length("neighbour list", list.particle_count(), live)?;
+    let mut listed = Vec::new();
+    removals.extend_pairs(list.pairs(), &mut listed);
+    if listed != contacts.pairs() {
         let reason = "the saved candidate pairs differ from the neighbour list's";
         let found = contacts.pairs().len() as f64;
         return Err(InvalidValue::new(OWNER, "particle contacts", found, reason).into());

@@ -88,6 +88,24 @@ impl<S: Default + Clone + Send> ContactSet<S> {
         self.results.resize(self.pairs.len(), PairResult::default());
     }
 
+    /// Keeps the pairs for which `keep(pair)` holds, with their histories and results, in
+    /// order (a removal drops a particle's pairs between steps). The caller switches the
+    /// carried pairs off again ([`suppress`](Self::suppress)).
+    pub fn retain_pairs(&mut self, keep: impl Fn([u32; 2]) -> bool) {
+        let flags: Vec<bool> = self.pairs.iter().map(|&p| keep(p)).collect();
+        self.pairs.retain_flagged(&flags);
+        self.states.retain_flagged(&flags);
+        self.results.retain_flagged(&flags);
+        self.suppressed.clear();
+    }
+
+    /// Puts back the histories of `saved`, a copy of this set taken before a force pass
+    /// that must not advance them (the same pairs); the results stay.
+    pub fn restore_histories(&mut self, saved: Self) {
+        debug_assert!(self.pairs == saved.pairs, "the same pairs");
+        self.states = saved.states;
+    }
+
     /// Switches off the contact of every pair in `carried` (sorted), e.g. the bonded
     /// pairs, and switches the others on.
     pub fn suppress(&mut self, carried: &[[u32; 2]]) {
@@ -170,6 +188,18 @@ impl<S> ContactSet<S> {
             )?;
         }
         Ok(())
+    }
+}
+
+/// A vector whose items are kept by a flag each.
+trait Retain {
+    fn retain_flagged(&mut self, keep: &[bool]);
+}
+
+impl<T> Retain for Vec<T> {
+    fn retain_flagged(&mut self, keep: &[bool]) {
+        let mut flags = keep.iter();
+        self.retain(|_| *flags.next().expect("one flag per item"));
     }
 }
 

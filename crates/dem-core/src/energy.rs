@@ -14,8 +14,8 @@ use crate::particle::free_part;
 /// Energies and works since the start, updated every step, so that the balance can be
 /// checked:
 ///
-/// `kinetic + elastic + dissipated() − external_work()` stays equal to its initial value
-/// when the laws account for everything, up to the integrator's error.
+/// `kinetic + elastic + dissipated() + removed − external_work()` stays equal to its initial
+/// value when the laws account for everything, up to the integrator's error.
 ///
 /// How each term is booked: the energies (kinetic, elastic, gravity's work) are read off
 /// the state after each step. The contact dashpots' power is taken at the end-of-step
@@ -52,6 +52,12 @@ pub struct EnergyLedger {
     pub friction_dissipation: f64,
     /// Energy dissipated by damage and plasticity of bonds.
     pub bond_dissipation: f64,
+    /// Energy carried out of the system by removed particles: their kinetic energy and the
+    /// elastic energy of their contacts and plate springs when they were removed (see the
+    /// [`removal`](crate::removal) module; their bonds' energy is booked as a broken bond's,
+    /// in `bond_dissipation`).
+    #[serde(default)]
+    pub removed: f64,
 }
 
 impl EnergyLedger {
@@ -77,14 +83,16 @@ impl EnergyLedger {
         self.damping_dissipation + self.friction_dissipation + self.bond_dissipation
     }
 
-    /// The total: kinetic + elastic + dissipated − external work.
+    /// The total: kinetic + elastic + dissipated + removed − external work.
     ///
     /// ```
     /// # use dem_core::EnergyLedger;
     /// assert_eq!(EnergyLedger::default().balance(), 0.0);
+    /// let e = EnergyLedger { kinetic: 1.0, removed: 0.5, ..Default::default() };
+    /// assert_eq!(e.balance(), 1.5);
     /// ```
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.elastic + self.dissipated() - self.external_work()
+        self.kinetic + self.elastic + self.dissipated() + self.removed - self.external_work()
     }
 }
 
@@ -264,6 +272,24 @@ impl EnergyBook {
     pub fn release(&mut self, energy: f64) {
         self.ledger.bond_dissipation += energy;
     }
+
+    /// Keeps the balance across a removal (booked with [`book`](Self::book) just after it,
+    /// the removed particles' bonds released with [`release`](Self::release)): the kinetic
+    /// and elastic energy that left (from `kinetic_before`, `elastic_before`, less the
+    /// bonds' `released`) is booked as removed; gravity's work so far is kept, the removed
+    /// particles' potential leaving its reference (from `gravity_before` to
+    /// `gravity_after`).
+    pub fn particles_removed(
+        &mut self,
+        [kinetic_before, elastic_before, released]: [f64; 3],
+        gravity_before: f64,
+        gravity_after: f64,
+    ) {
+        let e = &mut self.ledger;
+        e.removed += (kinetic_before - e.kinetic) + (elastic_before - released - e.elastic);
+        self.gravity_reference += gravity_after - gravity_before;
+        e.gravity_work = gravity_after - self.gravity_reference;
+    }
 }
 
 impl EnergyBook {
@@ -280,6 +306,7 @@ impl EnergyBook {
                 e.damping_dissipation,
                 e.friction_dissipation,
                 e.bond_dissipation,
+                e.removed,
                 self.gravity_reference,
                 self.previous_rates[0],
                 self.previous_rates[1],

@@ -15,6 +15,14 @@
 //! | step too long | distance a vertex moves in one step, (‖v‖ + ‖ω‖·r)·Δt, over the particle's bounding radius r | 0.1 |
 //! | leaving the domain | centre outside the domain box: the box around the initial particles and walls, grown by ten times its larger side on each side | — |
 //!
+//! **Leaving.** By default a particle that leaves the domain stops the run
+//! ([`Leaving::Stop`]); with [`RunGuard::with_leaving`]`(`[`Leaving::Remove`]`)` it is
+//! removed instead, at the end of the step in which its centre left, and the run goes on
+//! (see the [`removal`](crate::removal) module: the record it leaves, what the ledger
+//! books). Removed particles, whether they left or the user removed them
+//! ([`Simulation::remove_particles`](crate::Simulation::remove_particles)), are skipped by
+//! every check. With the guard off there is no domain: nothing is removed.
+//!
 //! **Energy.** The ledger's balance `kinetic + elastic + dissipated − external work` is
 //! constant when every law accounts for its energy, up to the integrator's error; its
 //! growth since the start, the residual, is energy that came from nowhere. It is compared
@@ -69,9 +77,9 @@ use dem_geom::{
 use dem_integrate::Dof;
 use serde::{Deserialize, Serialize};
 
-use crate::EnergyLedger;
 use crate::contacts::PairResult;
 use crate::particle::PRESCRIBED_ALL;
+use crate::{EnergyLedger, Leaving};
 
 /// The owner named in the guard's [`InvalidValue`]s.
 const OWNER: &str = "RunGuard";
@@ -175,6 +183,7 @@ pub struct RunGuard {
     overlap_limit: f64,
     step_motion_limit: f64,
     domain: Domain,
+    leaving: Leaving,
 }
 
 impl Default for RunGuard {
@@ -184,6 +193,7 @@ impl Default for RunGuard {
             overlap_limit: 0.2,
             step_motion_limit: 0.1,
             domain: Domain::Around { margin: 10.0 },
+            leaving: Leaving::Stop,
         }
     }
 }
@@ -237,6 +247,29 @@ impl RunGuard {
         domain.validate()?;
         self.domain = domain;
         Ok(self)
+    }
+
+    /// Sets what happens to a particle whose centre leaves the domain: the run stops
+    /// ([`Leaving::Stop`], the default) or the particle is removed ([`Leaving::Remove`]).
+    ///
+    /// ```
+    /// # use dem_core::{Leaving, RunGuard};
+    /// let outflow = RunGuard::default().with_leaving(Leaving::Remove);
+    /// assert_eq!(outflow.leaving(), Leaving::Remove);
+    /// ```
+    pub fn with_leaving(mut self, leaving: Leaving) -> Self {
+        self.leaving = leaving;
+        self
+    }
+
+    /// What happens to a particle that leaves the domain.
+    ///
+    /// ```
+    /// # use dem_core::{Leaving, RunGuard};
+    /// assert_eq!(RunGuard::default().leaving(), Leaving::Stop);
+    /// ```
+    pub fn leaving(&self) -> Leaving {
+        self.leaving
     }
 
     /// The largest energy gain without a source, relative to the energy through the system.
@@ -413,6 +446,8 @@ pub(crate) struct GuardInput<'a> {
     pub mass: &'a [f64],
     pub inertia: &'a [f64],
     pub prescribed: &'a [u8],
+    /// Per particle: removed (empty while none is); removed particles are not checked.
+    pub gone: &'a [bool],
     /// Particle–particle pairs and their results.
     pub particle_contacts: (&'a [[u32; 2]], &'a [PairResult]),
     /// Particle–wall pairs and their results.
@@ -492,10 +527,27 @@ impl Guard {
         })
     }
 
-    /// One pass over the particles: the step's move and the domain.
+    /// Whether the guard removes the particles that leave, rather than stopping the run.
+    pub fn removes_leaving(&self) -> bool {
+        self.domain.is_some() && self.limits.leaving == Leaving::Remove
+    }
+
+    /// Whether the centre `c` is outside the domain.
+    #[inline]
+    pub fn outside(&self, c: DVec2) -> bool {
+        self.domain
+            .is_some_and(|(lo, hi)| c.cmplt(lo).any() || c.cmpgt(hi).any())
+    }
+
+    /// One pass over the particles: the step's move and the domain (when leaving it stops
+    /// the run).
     fn check_motion(&self, s: &GuardInput<'_>) -> Option<TripReason> {
         let limit = self.limits.step_motion_limit;
+        let stop_leaving = self.limits.leaving == Leaving::Stop;
         for (i, d) in s.dofs.iter().enumerate() {
+            if !s.gone.is_empty() && s.gone[i] {
+                continue;
+            }
             let r = s.radius[i];
             if s.prescribed[i] != PRESCRIBED_ALL {
                 let reach = (d.v.truncate().length() + d.v.z.abs() * r) * s.dt;
@@ -507,14 +559,12 @@ impl Guard {
                     });
                 }
             }
-            if let Some((lo, hi)) = self.domain {
-                let c = d.q.truncate();
-                if c.cmplt(lo).any() || c.cmpgt(hi).any() {
-                    return Some(TripReason::LeftDomain {
-                        particle: i,
-                        position: c,
-                    });
-                }
+            let c = d.q.truncate();
+            if stop_leaving && self.outside(c) {
+                return Some(TripReason::LeftDomain {
+                    particle: i,
+                    position: c,
+                });
             }
         }
         None
@@ -533,7 +583,12 @@ pub(crate) fn energy_floor(mass: &[f64], radius: &[f64]) -> f64 {
 /// The energy that has passed through the system: every term of the balance, counted
 /// positive.
 fn throughput(e: &EnergyLedger) -> f64 {
-    e.kinetic + e.elastic.abs() + e.dissipated().abs() + e.gravity_work.abs() + e.driver_work.abs()
+    e.kinetic
+        + e.elastic.abs()
+        + e.dissipated().abs()
+        + e.gravity_work.abs()
+        + e.driver_work.abs()
+        + e.removed.abs()
 }
 
 /// The particle with the largest kinetic energy.
@@ -575,6 +630,8 @@ struct RunGuardData {
     overlap_limit: f64,
     step_motion_limit: f64,
     domain: Domain,
+    #[serde(default)]
+    leaving: Leaving,
 }
 
 impl TryFrom<RunGuardData> for RunGuard {
@@ -585,6 +642,7 @@ impl TryFrom<RunGuardData> for RunGuard {
             .with_overlap_limit(d.overlap_limit)?
             .with_step_motion_limit(d.step_motion_limit)?
             .with_domain(d.domain)
+            .map(|g| g.with_leaving(d.leaving))
     }
 }
 
@@ -595,6 +653,7 @@ impl From<RunGuard> for RunGuardData {
             overlap_limit: g.overlap_limit,
             step_motion_limit: g.step_motion_limit,
             domain: g.domain,
+            leaving: g.leaving,
         }
     }
 }

@@ -91,6 +91,7 @@ mod clock;
 mod cohesive;
 mod contacts;
 mod deposition;
+mod edit;
 mod energy;
 mod error;
 mod forces;
@@ -99,6 +100,7 @@ mod homogenize;
 mod loading;
 mod observer;
 mod particle;
+pub mod removal;
 mod scene;
 mod sim;
 pub mod step_estimate;
@@ -123,6 +125,7 @@ pub use guard::{Domain, GuardTrip, RunGuard, TripReason};
 pub use homogenize::snapshot;
 pub use observer::{Every, Flow, Observer, Outcome};
 pub use particle::{Motion, Particle};
+pub use removal::{Leaving, Removal};
 pub use sim::Simulation;
 pub use step_estimate::{ModeMotion, ModeSource, StepEstimate};
 pub use view::{BondEvent, BondInfo, ContactInfo, SimulationView};
@@ -144,8 +147,8 @@ pub mod prelude {
     pub use crate::geom::{ConvexPolygon, Pose, Wall};
     pub use crate::integrate::{GearPc5, GearPc5Damped, Integrator, VelocityVerlet};
     pub use crate::{
-        BackgroundPlate, DemError, Domain, EnergyLedger, Every, Flow, Motion, Observer, Particle,
-        PlatePressure, RunGuard, Servo, ServoTarget, Simulation, SimulationView, StepEstimate,
-        WallMotion,
+        BackgroundPlate, DemError, Domain, EnergyLedger, Every, Flow, Leaving, Motion, Observer,
+        Particle, PlatePressure, RunGuard, Servo, ServoTarget, Simulation, SimulationView,
+        StepEstimate, WallMotion,
     };
 }

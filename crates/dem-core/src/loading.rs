@@ -75,7 +75,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     /// The energy ledger stays balanced: the kinetic energy the change adds to or removes
     /// from the free components is booked as driver work.
     ///
-    /// Errors name the offending particle index or velocity; nothing is changed then.
+    /// Errors name the offending particle index (one that does not exist or was removed) or
+    /// velocity; nothing is changed then.
     ///
     /// ```
     /// # use dem_core::prelude::*;
@@ -97,14 +98,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     pub fn set_motion(&mut self, ids: &[u32], motion: Motion) -> Result<(), DemError> {
         motion.validate()?;
         let (mask, prescribed) = motion.constraint();
-        if let Some(&i) = ids.iter().find(|&&i| i as usize >= self.dofs.len()) {
-            let bad = InvalidValue::new(
-                OWNER,
-                "motion: particle index",
-                f64::from(i),
-                "no such particle",
-            );
-            return Err(bad.into());
+        for &i in ids {
+            self.editable(i as usize, "motion: particle index")?;
         }
         let kinetic_before = self.energy.ledger.kinetic;
         let gravity_before = gravity_potential(&self.bodies, &self.dofs, self.gravity);

@@ -18,6 +18,7 @@ use crate::energy::{EnergyBook, LedgerInput};
 use crate::guard::{Guard, GuardInput, GuardTrip};
 use crate::observer::due;
 use crate::particle::{PRESCRIBED_ALL, free_part};
+use crate::removal::Removals;
 use crate::walls::Walls;
 use crate::{DemError, Flow, Observer};
 
@@ -87,6 +88,8 @@ where
     pub(crate) check_dt: bool,
     /// The run guard (off with `unguarded`).
     pub(crate) guard: Option<Guard>,
+    /// The particles taken out of the run.
+    pub(crate) removals: Removals,
 }
 
 /// Smallest number of items a rayon task handles (below it, splitting costs more).
@@ -124,6 +127,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         }
         self.book_energy(Some(dt));
         self.check_finite()?;
+        self.remove_leaving()?;
         self.check_guard()
     }
 
@@ -227,21 +231,26 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     }
 
     /// Updates the centres and rotated vertices from the degrees of freedom.
-    fn refresh_geometry(&mut self) {
+    pub(crate) fn refresh_geometry(&mut self) {
         let min_len = self.min_len().div_ceil(4).max(1);
         self.placement.refresh(&self.bodies, &self.dofs, min_len);
     }
 
     /// Rebuilds the candidate lists when needed, carrying the histories.
-    fn update_neighbours(&mut self) -> Result<(), DemError> {
+    /// Removed particles are not in the search: it sees the live ones only.
+    pub(crate) fn update_neighbours(&mut self) -> Result<(), DemError> {
         let first = !self.neighbours.is_built();
-        let rebuilt = self
-            .neighbours
-            .update(&self.placement.centres, &self.bodies.radius)?;
+        let (centres, radii) = (&self.placement.centres, &self.bodies.radius);
+        let rebuilt = if self.removals.is_empty() {
+            self.neighbours.update(centres, radii)?
+        } else {
+            let (centres, radii) = self.removals.live_parts(centres, radii);
+            self.neighbours.update(centres, radii)?
+        };
         if rebuilt || first {
-            let pairs = self.neighbours.pairs();
+            let (pairs, removals) = (self.neighbours.pairs(), &self.removals);
             self.particle_contacts
-                .relist(|out| out.extend_from_slice(pairs));
+                .relist(|out| removals.extend_pairs(pairs, out));
             self.suppress_bonded_contacts();
         }
         // Walls: every particle whose circle plus skin reaches the wall. A particle moves
@@ -251,8 +260,13 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         if rebuilt || first || self.walls.moved_since_listing() > 0.5 * skin {
             let (walls, centres, radii) =
                 (&self.walls, &self.placement.centres, &self.bodies.radius);
-            self.wall_contacts
-                .relist(|out| walls.list_candidates(centres, radii, skin, out));
+            let removals = &self.removals;
+            self.wall_contacts.relist(|out| {
+                walls.list_candidates(centres, radii, skin, out);
+                if !removals.is_empty() {
+                    out.retain(|&[i, _]| !removals.is_gone(i as usize));
+                }
+            });
             self.walls.mark_listed();
         }
         Ok(())
@@ -307,6 +321,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             mass: &self.bodies.mass,
             inertia: &self.bodies.inertia,
             prescribed: &self.bodies.prescribed,
+            gone: self.removals.gone(),
             particle_contacts: (
                 self.particle_contacts.pairs(),
                 self.particle_contacts.results(),

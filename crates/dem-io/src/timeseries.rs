@@ -13,7 +13,8 @@
 //! | `kinetic_J`, `elastic_J` | kinetic and stored elastic energy (J) |
 //! | `gravity_work_J`, `driver_work_J` | work of gravity and of the prescribed motions (J) |
 //! | `damping_dissipation_J`, `friction_dissipation_J`, `bond_dissipation_J` | energy dissipated (J) |
-//! | `balance_J` | kinetic + elastic + dissipated − external work (J): constant when the ledger accounts for everything |
+//! | `removed_J` | energy carried out by removed particles (J) |
+//! | `balance_J` | kinetic + elastic + dissipated + removed − external work (J): constant when the ledger accounts for everything |
 //! | `contacts`, `bonds`, `broken_bonds` | active contacts, intact bonds, bonds broken since the start |
 //! | `wall<k>_x_m`, `wall<k>_y_m` | wall k's point (a half-plane's `point`, a segment's `start`), m |
 //! | `wall<k>_dx_m`, `wall<k>_dy_m` | how far wall k has moved since the start, m |
@@ -103,7 +104,10 @@ pub struct Row {
     /// Energy dissipated by bond damage and failure (J).
     #[serde(rename = "bond_dissipation_J")]
     pub bond_dissipation: f64,
-    /// kinetic + elastic + dissipated − external work (J).
+    /// Energy carried out by removed particles (J).
+    #[serde(rename = "removed_J")]
+    pub removed: f64,
+    /// kinetic + elastic + dissipated + removed − external work (J).
     #[serde(rename = "balance_J")]
     pub balance: f64,
     /// Active contacts (particle–particle and particle–wall).
@@ -115,7 +119,7 @@ pub struct Row {
 }
 
 /// The names of [`Row`]'s columns, in order.
-pub const ROW_COLUMNS: [&str; 13] = [
+pub const ROW_COLUMNS: [&str; 14] = [
     "step",
     "time_s",
     "kinetic_J",
@@ -125,6 +129,7 @@ pub const ROW_COLUMNS: [&str; 13] = [
     "damping_dissipation_J",
     "friction_dissipation_J",
     "bond_dissipation_J",
+    "removed_J",
     "balance_J",
     "contacts",
     "bonds",
@@ -148,6 +153,7 @@ impl Row {
             damping_dissipation,
             friction_dissipation,
             bond_dissipation,
+            removed,
         } = *e;
         Self {
             step: sim.step_count(),
@@ -159,6 +165,7 @@ impl Row {
             damping_dissipation,
             friction_dissipation,
             bond_dissipation,
+            removed,
             balance: e.balance(),
             contacts: sim.contact_count(),
             bonds: sim.bond_count(),

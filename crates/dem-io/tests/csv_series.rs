@@ -65,6 +65,7 @@ fn expected<C: ContactLaw, B: CohesionModel, I: Integrator>(
         damping_dissipation: e.damping_dissipation,
         friction_dissipation: e.friction_dissipation,
         bond_dissipation: e.bond_dissipation,
+        removed: e.removed,
         balance: e.balance(),
         contacts: s.contact_count(),
         bonds: s.bond_count(),
