@@ -174,6 +174,9 @@ impl std::fmt::Display for RunReport {
             e.friction_dissipation
         )?;
         writeln!(f, "  dissipated, bonds    {:>13.6e}", e.bond_dissipation)?;
+        if e.removed != 0.0 {
+            writeln!(f, "  removed particles    {:>13.6e}", e.removed)?;
+        }
         write!(f, "  balance              {:>13.6e}", e.balance())?;
         if self.check.bonds > 0 {
             write!(

@@ -178,6 +178,9 @@ pub(crate) struct EstimateInput<'a, B: CohesionModel> {
     pub walls: usize,
     /// The scene's time step, at which incremental laws are linearised.
     pub dt: f64,
+    /// Per particle: removed (empty while none is). Removed particles touch nothing: they
+    /// are no partners and set no mass ratio (their own modes are skipped as fixed).
+    pub gone: &'a [bool],
 }
 
 /// One particle's share of the mass-scaled matrices, for the block Gershgorin bound:
@@ -274,17 +277,21 @@ pub(crate) fn estimate<C: ContactLaw, B: CohesionModel, I: Integrator>(
     input: &EstimateInput<'_, B>,
 ) -> StepEstimate {
     let b = input.bodies;
+    let live = |i: &usize| input.gone.is_empty() || !input.gone[*i];
+    let others = (0..b.len()).filter(live).count().saturating_sub(1);
     // What a particle may touch: the other particles and the walls.
-    let partners = (b.len() - 1).saturating_add(input.walls);
-    let (lightest, heaviest) = b.mass.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &m| {
-        (lo.min(m), hi.max(m))
-    });
+    let partners = others.saturating_add(input.walls);
+    let (lightest, heaviest) = (0..b.len())
+        .filter(live)
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), i| {
+            (lo.min(b.mass[i]), hi.max(b.mass[i]))
+        });
     let mut rows: Vec<Rows> = (0..b.len())
         .into_par_iter()
         .map(|i| {
             let z = b.shapes[i].vertex_count().min(6).min(partners);
             // As many as can be are other particles (they move against it); the rest walls.
-            let with_particles = z.min(b.len() - 1);
+            let with_particles = z.min(others);
             let count = Anticipated {
                 particles: with_particles,
                 walls: z - with_particles,
@@ -743,6 +750,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             plate: self.plate.plate.as_ref(),
             walls: self.walls.len(),
             dt: self.clock.dt,
+            gone: self.removals.gone(),
         };
         estimate(&self.law, &self.cohesion, &self.integrator, &input)
     }

@@ -331,3 +331,31 @@ fn a_checkpoint_taken_after_a_removal_resumes_bit_for_bit() {
     assert_eq!(resumed.energy(), sim.energy());
     assert_eq!(resumed.pose(1), sim.pose(1));
 }
+
+#[test]
+fn the_step_estimate_skips_removed_particles() {
+    // A light hexagon (a tenth of the density) changes the estimate of two squares on a
+    // floor: its own damped modes and the mass ratio its contacts bring. Removed, the
+    // estimate is that of the scene without it (it is last, so no index moves).
+    let small = ConvexPolygon::regular(6, 0.002).unwrap();
+    let at = |x: f64| Pose::from_position(DVec2::new(x, 0.5 * SIDE));
+    let particles = vec![
+        Particle::new(square(), at(0.0), DENSITY),
+        Particle::new(square(), at(0.02), 3.0 * DENSITY),
+        Particle::new(small, at(0.05), 0.1 * DENSITY),
+    ];
+    let build = |particles: &[Particle]| -> Sim {
+        Simulation::builder(law())
+            .particles(particles.iter().cloned())
+            .wall(Wall::half_plane(DVec2::ZERO, DVec2::Y).unwrap())
+            .integrator(VelocityVerlet)
+            .dt(1e-7)
+            .build()
+            .unwrap()
+    };
+    let mut all = build(&particles);
+    let without = build(&particles[..2]);
+    assert_ne!(all.stable_dt(), without.stable_dt());
+    all.remove_particles(&[2]).unwrap();
+    assert_eq!(all.stable_dt(), without.stable_dt());
+}

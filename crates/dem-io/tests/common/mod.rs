@@ -101,7 +101,11 @@ where
         e.bond_dissipation,
         e.gravity_work,
         e.driver_work,
+        e.removed,
     ]);
+    for r in sim.removed() {
+        push(&[f64::from(r.particle), r.time, r.position.x, r.position.y]);
+    }
     for c in sim.contacts() {
         push(&[c.point.x, c.point.y, c.force.x, c.force.y, c.overlap_area]);
     }
