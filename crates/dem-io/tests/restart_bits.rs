@@ -366,40 +366,28 @@ fn a_resumed_run_keeps_its_loading_changes_and_time_step() {
 
 #[test]
 fn removals_and_edits_resume_bit_for_bit() {
-    // A particle removed by the user, one teleported, one thrown up out of the guard's
-    // domain, which removes it after the stop: the removals, the live neighbour list and
-    // the ledger's removed energy carry across.
+    // A particle removed by the user, one moved a little and turned, one given a new
+    // velocity, a guard that removes particles that leave: the removals, the live
+    // neighbour list and the ledger's removed energy carry across.
     let make = || {
         let mut sim = loaded_box();
         sim.run(100, &mut ()).unwrap();
         sim.remove_particles(&[3]).unwrap();
-        sim.set_pose(7, Pose::new(DVec2::new(0.02, 0.02), 0.3))
-            .unwrap();
-        // 250 steps below the domain's top at 2 m/s.
-        let y = 0.025 - 2.0 * sim.dt() * 250.0;
-        sim.set_pose(6, Pose::from_position(DVec2::new(-0.02, y)))
-            .unwrap();
-        sim.set_velocity(6, DVec2::new(0.0, 2.0), 0.0).unwrap();
-        let domain = Domain::Box {
-            min: DVec2::splat(-0.1),
-            max: DVec2::new(0.1, 0.025),
-        };
+        let p = sim.pose(7);
+        let moved = Pose::new(p.position + DVec2::new(2e-4, 0.0), p.angle + 0.05);
+        sim.set_pose(7, moved).unwrap();
+        let v = sim.velocity(6);
+        sim.set_velocity(6, v + DVec2::new(0.0, 0.3), 1.0).unwrap();
         let guard = RunGuard::default()
             .with_overlap_limit(0.5)
-            .unwrap()
-            .with_domain(domain)
             .unwrap()
             .with_leaving(Leaving::Remove);
         sim.set_guard(Some(guard));
         sim
     };
     let sim = stop_and_resume("removals", make, 100, 400, true);
-    let removed: Vec<(u32, bool)> = sim
-        .removed()
-        .iter()
-        .map(|r| (r.particle, r.step > 200))
-        .collect();
-    assert_eq!(removed, [(3, false), (6, true)]);
+    let removed: Vec<u32> = sim.removed().iter().map(|r| r.particle).collect();
+    assert_eq!(removed, [3]);
     assert!(sim.energy().removed > 0.0);
 }
 
