@@ -45,7 +45,7 @@
 //! drop(csv);
 //!
 //! let mut reader = csv::Reader::from_path(&path).unwrap();
-//! assert_eq!(&reader.headers().unwrap()[16], "wall0_dy_m");
+//! assert_eq!(&reader.headers().unwrap()[17], "wall0_dy_m");
 //! let rows: Vec<Row> = reader.deserialize().map(Result::unwrap).collect();
 //! assert_eq!(rows.iter().map(|r| r.step).collect::<Vec<_>>(), [0, 10, 20, 30]);
 //! assert_eq!(rows[3].kinetic, sim.energy().kinetic);
@@ -230,8 +230,8 @@ impl CsvSeries {
     ///
     /// ```
     /// let h = dem_io::CsvSeries::header(1);
-    /// assert_eq!(h.len(), 13 + 6);
-    /// assert_eq!(h[13..], ["wall0_x_m", "wall0_y_m", "wall0_dx_m", "wall0_dy_m", "wall0_fx_N", "wall0_fy_N"]);
+    /// assert_eq!(h.len(), 14 + 6);
+    /// assert_eq!(h[14..], ["wall0_x_m", "wall0_y_m", "wall0_dx_m", "wall0_dy_m", "wall0_fx_N", "wall0_fy_N"]);
     /// ```
     pub fn header(walls: usize) -> Vec<String> {
         header(walls)
