@@ -12,7 +12,7 @@ use dem_core::cohesion::{
 };
 use dem_core::mesh::{Outline, RandomLattice};
 use dem_core::prelude::*;
-use dem_core::{Checkpoint, bonds_from_adjacency};
+use dem_core::{Checkpoint, Leaving, bonds_from_adjacency};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
@@ -362,6 +362,33 @@ fn a_resumed_run_keeps_its_loading_changes_and_time_step() {
         sim
     };
     stop_and_resume("changes", make, 200, 500, true);
+}
+
+#[test]
+fn removals_and_edits_resume_bit_for_bit() {
+    // A particle removed by the user, one moved a little and turned, one given a new
+    // velocity, a guard that removes particles that leave: the removals, the live
+    // neighbour list and the ledger's removed energy carry across.
+    let make = || {
+        let mut sim = loaded_box();
+        sim.run(100, &mut ()).unwrap();
+        sim.remove_particles(&[3]).unwrap();
+        let p = sim.pose(7);
+        let moved = Pose::new(p.position + DVec2::new(2e-4, 0.0), p.angle + 0.05);
+        sim.set_pose(7, moved).unwrap();
+        let v = sim.velocity(6);
+        sim.set_velocity(6, v + DVec2::new(0.0, 0.3), 1.0).unwrap();
+        let guard = RunGuard::default()
+            .with_overlap_limit(0.5)
+            .unwrap()
+            .with_leaving(Leaving::Remove);
+        sim.set_guard(Some(guard));
+        sim
+    };
+    let sim = stop_and_resume("removals", make, 100, 400, true);
+    let removed: Vec<u32> = sim.removed().iter().map(|r| r.particle).collect();
+    assert_eq!(removed, [3]);
+    assert!(sim.energy().removed > 0.0);
 }
 
 #[test]
