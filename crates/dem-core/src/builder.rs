@@ -13,12 +13,14 @@ use crate::bodies::{Bodies, Placement};
 use crate::bonds::BondSet;
 use crate::clock::Clock;
 use crate::contacts::ContactSet;
+use crate::damping::Damping;
 use crate::energy::{EnergyBook, gravity_potential};
 use crate::particle::free_part;
 use crate::scene::{Scene, Settled};
 use crate::walls::Walls;
 use crate::{
-    BackgroundPlate, DemError, Motion, Particle, RunGuard, Simulation, StepEstimate, WallMotion,
+    BackgroundPlate, DemError, ExternalLoad, Motion, NumericalDamping, Particle, RunGuard,
+    Simulation, StepEstimate, WallMotion,
 };
 
 impl<C: ContactLaw> Simulation<C> {
@@ -157,6 +159,48 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationBuilder<C, B, I> 
         self.scene
             .motion_overrides
             .push((particles.to_vec(), motion));
+        self
+    }
+
+    /// Adds an external force and torque on a list of particles, constant or following a
+    /// [`Programme`](crate::Programme) in time (see [`ExternalLoad`]). Loads are numbered
+    /// in the order they are added; a bad particle index or a non-finite force is an error
+    /// of [`build`](Self::build) naming the load.
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// let sq = ConvexPolygon::rectangle(0.01, 0.01).unwrap(); // 0.1 kg
+    /// let mut sim = Simulation::builder(law)
+    ///     .particle(Particle::new(sq, Pose::default(), 1000.0))
+    ///     .load(ExternalLoad::new(vec![0], DVec2::new(0.0, 0.5), 0.0))
+    ///     .integrator(VelocityVerlet)
+    ///     .dt(1e-4).build().unwrap();
+    /// sim.run(100, &mut ()).unwrap();
+    /// assert!((sim.velocity(0).y - 0.05).abs() < 1e-14); // (F/m)·t = 5 m/s² · 0.01 s
+    /// ```
+    pub fn load(mut self, load: ExternalLoad) -> Self {
+        self.scene.loads.push(load);
+        self
+    }
+
+    /// Chooses the numerical damping of the free particles (default
+    /// [`NumericalDamping::None`], at no cost): Cundall's local non-viscous damping or
+    /// global viscous damping, for quasi-static runs. An out-of-range parameter is an error
+    /// of [`build`](Self::build).
+    ///
+    /// ```
+    /// # use dem_core::prelude::*;
+    /// # let law = Composite::new(FengOwen::new(1e10, 0.0).unwrap(), Frictionless);
+    /// # let p = Particle::new(ConvexPolygon::regular(5, 0.01).unwrap(), Pose::default(), 1000.0);
+    /// let b = Simulation::builder(law).particle(p).dt(1e-6);
+    /// let sim = b.clone().damping(NumericalDamping::Local { alpha: 0.7 }).build().unwrap();
+    /// assert_eq!(sim.damping(), NumericalDamping::Local { alpha: 0.7 });
+    /// let err = b.damping(NumericalDamping::Local { alpha: 1.0 }).build().unwrap_err();
+    /// assert!(matches!(err, DemError::Invalid(e) if e.name == "alpha"));
+    /// ```
+    pub fn damping(mut self, damping: NumericalDamping) -> Self {
+        self.scene.damping = damping;
         self
     }
 
@@ -479,6 +523,8 @@ fn assemble<C: ContactLaw, B: CohesionModel, I: Integrator>(
         forces: vec![DVec3::ZERO; n],
         walls: Walls::new(scene.walls, scene.wall_motion),
         gravity: scene.gravity,
+        damping: Damping::new(scene.damping, n),
+        loads: scene.loads,
         clock: Clock::new(settled.dt),
         neighbours: NeighbourList::with_levels(settled.skin, scene.levels)?,
         particle_contacts: ContactSet::default(),

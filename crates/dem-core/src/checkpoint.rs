@@ -18,7 +18,9 @@
 //! overlap warm starts, the last results); the bonds (pairs, the model's data, responses,
 //! statuses, the last step's events, the broken count); the walls (geometry, motions,
 //! displacements, velocities, reactions, servo integrals, where they were when listed);
-//! the background plate's springs, pressures and last results; gravity; the clock (Δt, t,
+//! the background plate's springs, pressures and last results; gravity; the external loads
+//! and their programmes; the numerical damping and its forces of the last step (the ledger
+//! books them at the end-of-step velocities); the clock (Δt, t,
 //! steps); the energy ledger and its gravity reference; the run guard (limits, domain, the
 //! balance's reference and the largest energy seen); the settings (parallel, the Δt
 //! check). The results of the last step are saved because the views, the guard and the
@@ -45,7 +47,8 @@
 //! The builder's checks where they apply (the law's parameters, every particle's mass,
 //! inertia and thickness positive and finite, the walls' geometry and motions, the plate's
 //! parameters, the bonds `[i, j]` with `i < j < n`, sorted and unique, Δt > 0, gravity
-//! finite), plus those of a state: every per-particle array has one entry per particle,
+//! finite, the loads' particles existing and their forces finite, the damping's parameter
+//! in range), plus those of a state: every per-particle array has one entry per particle,
 //! every per-pair or per-bond array one per pair or bond, the candidate pairs are the ones
 //! the neighbour list gives, every pair names bodies that exist, every number the
 //! simulation owns is finite. The parameters of the laws and models are read through their
@@ -91,7 +94,9 @@ use crate::bodies::{Bodies, Placement};
 use crate::bonds::BondSet;
 use crate::clock::Clock;
 use crate::contacts::ContactSet;
+use crate::damping::Damping;
 use crate::energy::EnergyBook;
+use crate::external::{ExternalLoad, validate_loads};
 use crate::guard::{Guard, energy_floor};
 use crate::particle::PRESCRIBED_ALL;
 use crate::walls::Walls;
@@ -140,6 +145,8 @@ pub struct Checkpoint<C: ContactLaw, B: CohesionModel, I: Integrator> {
     walls: Walls,
     plate: PlateContacts,
     gravity: DVec2,
+    loads: Vec<ExternalLoad>,
+    damping: Damping,
     clock: Clock,
     neighbours: NeighbourList,
     particle_contacts: ContactSet<(C::State, OverlapCache)>,
@@ -246,6 +253,8 @@ where
             walls: self.walls.clone(),
             plate: self.plate.clone(),
             gravity: self.gravity,
+            loads: self.loads.clone(),
+            damping: self.damping.clone(),
             clock: self.clock,
             neighbours: self.neighbours.clone(),
             particle_contacts: self.particle_contacts.clone(),
@@ -314,6 +323,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         length("forces", c.forces.len(), n)?;
         finite("forces", c.forces.iter().flat_map(|f| f.to_array()))?;
         InvalidValue::finite_vector(OWNER, "gravity", c.gravity)?;
+        validate_loads(&c.loads, n)?;
+        c.damping.check_loaded(n)?;
         InvalidValue::positive(OWNER, "dt", c.clock.dt)?;
         InvalidValue::finite(OWNER, "time", c.clock.time)?;
         if c.clock.steps == u64::MAX {
@@ -351,6 +362,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             walls: c.walls,
             plate,
             gravity: c.gravity,
+            loads: c.loads,
+            damping: c.damping,
             clock: c.clock,
             neighbours: c.neighbours,
             particle_contacts: c.particle_contacts,

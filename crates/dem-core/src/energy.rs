@@ -25,7 +25,10 @@ use crate::particle::free_part;
 /// takes out to second order in Δt, also at the jump of a contact's onset (booking the
 /// law's power at the velocity the force pass saw, half a step behind, erred by about
 /// `γ_n·Δt/4` of the kinetic energy per collision). Friction and bond dissipation are
-/// increments of the step (slip and damage work over Δt), booked as they come.
+/// increments of the step (slip and damage work over Δt), booked as they come. The
+/// external loads' power `F(t)·v` and the numerical damping's `−F_d·v` are taken at the
+/// end-of-step velocities too and integrated with the trapezoid rule (see
+/// [`ExternalLoad`](crate::ExternalLoad) and [`NumericalDamping`](crate::NumericalDamping)).
 ///
 /// A law without a potential (Tillemans–Herrmann) reports no stored energy: its balance
 /// drifts by design.
@@ -52,29 +55,39 @@ pub struct EnergyLedger {
     pub friction_dissipation: f64,
     /// Energy dissipated by damage and plasticity of bonds.
     pub bond_dissipation: f64,
+    /// Work done by the [external loads](crate::ExternalLoad) on the free components
+    /// (trapezoid rule over the end-of-step powers).
+    pub load_work: f64,
+    /// Energy taken out by [numerical damping](crate::NumericalDamping) (trapezoid rule
+    /// over the end-of-step powers).
+    pub numerical_damping: f64,
 }
 
 impl EnergyLedger {
-    /// All work done on the system from outside: gravity and drivers.
+    /// All work done on the system from outside: gravity, drivers, external loads.
     ///
     /// ```
     /// # use dem_core::EnergyLedger;
-    /// let e = EnergyLedger { gravity_work: 1.0, driver_work: 2.0, ..Default::default() };
-    /// assert_eq!(e.external_work(), 3.0);
+    /// let e = EnergyLedger { gravity_work: 1.0, driver_work: 2.0, load_work: 4.0, ..Default::default() };
+    /// assert_eq!(e.external_work(), 7.0);
     /// ```
     pub fn external_work(&self) -> f64 {
-        self.gravity_work + self.driver_work
+        self.gravity_work + self.driver_work + self.load_work
     }
 
-    /// All energy dissipated: damping, friction, bonds.
+    /// All energy dissipated: contact damping, friction, bonds, numerical damping.
     ///
     /// ```
     /// # use dem_core::EnergyLedger;
-    /// let e = EnergyLedger { friction_dissipation: 1.0, bond_dissipation: 2.0, ..Default::default() };
-    /// assert_eq!(e.dissipated(), 3.0);
+    /// let e = EnergyLedger { friction_dissipation: 1.0, bond_dissipation: 2.0,
+    ///                        numerical_damping: 4.0, ..Default::default() };
+    /// assert_eq!(e.dissipated(), 7.0);
     /// ```
     pub fn dissipated(&self) -> f64 {
-        self.damping_dissipation + self.friction_dissipation + self.bond_dissipation
+        self.damping_dissipation
+            + self.friction_dissipation
+            + self.bond_dissipation
+            + self.numerical_damping
     }
 
     /// The total: kinetic + elastic + dissipated − external work.
@@ -125,6 +138,10 @@ pub(crate) struct LedgerInput<'a> {
     pub bonds: &'a [BondResponse],
     pub wall_reactions: &'a [DVec2],
     pub wall_velocities: &'a [DVec2],
+    /// The external loads' power on the free components now.
+    pub load_power: f64,
+    /// The numerical damping's rate of dissipation now (its force of the last pass).
+    pub numerical_damping_rate: f64,
 }
 
 impl LedgerInput<'_> {
@@ -152,9 +169,9 @@ pub(crate) struct EnergyBook {
     pub ledger: EnergyLedger,
     /// Σ M g·x at the start, moved when a constraint change moves it.
     gravity_reference: f64,
-    /// The dashpots' power and the drivers' power after the last booking: the trapezoid
-    /// rule integrates these two rates over the next step.
-    previous_rates: [f64; 2],
+    /// The dashpots', the drivers', the loads' and the numerical damping's powers after the
+    /// last booking: the trapezoid rule integrates these rates over the next step.
+    previous_rates: [f64; 4],
 }
 
 impl EnergyBook {
@@ -164,7 +181,7 @@ impl EnergyBook {
         Self {
             ledger: EnergyLedger::default(),
             gravity_reference,
-            previous_rates: [0.0; 2],
+            previous_rates: [0.0; 4],
         }
     }
 
@@ -234,13 +251,21 @@ impl EnergyBook {
         e.kinetic = kinetic;
         e.elastic = elastic;
         if let Some(dt) = dt {
-            let [damping_before, driver_before] = self.previous_rates;
+            let [damping_before, driver_before, load_before, numerical_before] =
+                self.previous_rates;
             e.damping_dissipation += 0.5 * dt * (damping_before + damping);
             e.driver_work += 0.5 * dt * (driver_before + driver_power);
+            e.load_work += 0.5 * dt * (load_before + s.load_power);
+            e.numerical_damping += 0.5 * dt * (numerical_before + s.numerical_damping_rate);
             e.friction_dissipation += friction * dt;
             e.bond_dissipation += bond_dissipation * dt;
         }
-        self.previous_rates = [damping, driver_power];
+        self.previous_rates = [
+            damping,
+            driver_power,
+            s.load_power,
+            s.numerical_damping_rate,
+        ];
         e.gravity_work = gravity_work;
     }
 
@@ -280,10 +305,12 @@ impl EnergyBook {
                 e.damping_dissipation,
                 e.friction_dissipation,
                 e.bond_dissipation,
+                e.load_work,
+                e.numerical_damping,
                 self.gravity_reference,
-                self.previous_rates[0],
-                self.previous_rates[1],
-            ],
+            ]
+            .into_iter()
+            .chain(self.previous_rates),
         )
     }
 }

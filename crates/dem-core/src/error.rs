@@ -65,6 +65,15 @@ pub enum DemError {
         /// What is wrong with it.
         source: WallError,
     },
+    /// An external load names a particle that does not exist or has a non-finite force or
+    /// torque.
+    #[error("load {index}: `{}` = {} is invalid: {}", .source.name, .source.value, .source.reason)]
+    InvalidLoad {
+        /// The load's index, in the order the loads were added.
+        index: usize,
+        /// The value and what it must satisfy.
+        source: InvalidValue,
+    },
     /// Something the scene needs was not given.
     #[error("the scene has no {what}: {hint}")]
     Missing {

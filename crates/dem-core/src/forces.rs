@@ -13,6 +13,7 @@ use dem_integrate::{Dof, Integrator};
 use crate::Simulation;
 use crate::bodies::{Bodies, Placement};
 use crate::contacts::PairResult;
+use crate::external::add_loads;
 use crate::walls::Walls;
 
 /// What the contact kernels read of the particles at the current step.
@@ -138,8 +139,9 @@ impl Frame<'_> {
 
 impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     /// Contact, wall and bond forces and the background plate (each in parallel, one
-    /// result per interaction), then gravity and the per-particle sums.
-    pub(crate) fn force_pass(&mut self) {
+    /// result per interaction), then gravity, the per-particle sums, the external loads at
+    /// time `time` (s in SI) and the numerical damping.
+    pub(crate) fn force_pass(&mut self, time: f64) {
         let min_len = self.min_len();
         let frame = Frame {
             bodies: &self.bodies,
@@ -157,6 +159,10 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             .compute(&self.cohesion, &self.dofs, self.clock.dt, min_len);
         self.plate.update(&self.dofs, self.clock.dt, min_len);
         self.sum_forces();
+        add_loads(&self.loads, time, &self.bodies.prescribed, &mut self.forces);
+        // Last: local damping reads the whole unbalanced force.
+        self.damping
+            .apply(&self.bodies, &self.dofs, &mut self.forces);
     }
 
     /// Gravity plus every interaction's force and torque on each particle, and the walls'

@@ -50,9 +50,18 @@
 //! clock; the energy ledger. One [`step`](Simulation::step) is a fixed sequence over them —
 //! predict, move the walls, refresh the geometry, relist when the skin is used up, the
 //! force pass (contacts, walls, bonds, plate: each in parallel, one result per
-//! interaction), the per-particle sums in a fixed order, correct, bond events, ledger — so
+//! interaction), the per-particle sums in a fixed order with the external loads and the
+//! numerical damping, correct, bond events, ledger — so
 //! the same scene gives the same bits on any number of threads. `docs/architecture.md` in
 //! the repository draws the crates, the parts of a step and where a user plugs in.
+//!
+//! Loading and relaxation without code of your own between steps: an
+//! [`ExternalLoad`] pushes listed particles with a force and torque scaled in time by a
+//! [`Programme`] (constant, or a piecewise-linear table), added to the per-particle sums
+//! after the interactions ([`external`]); [`NumericalDamping`] (Cundall's local damping or
+//! global viscous damping, off by default at no cost) relaxes a quasi-static run without
+//! tuning the contact dashpots ([`damping`]). Both are booked in the [`EnergyLedger`]
+//! (`load_work`, `numerical_damping`), so the balance and the run guard still hold.
 //!
 //! The time step is checked when the simulation is built: beyond the scene's largest
 //! stable step ([`Simulation::stable_dt`], estimated from its stiffest mode; see
@@ -90,9 +99,11 @@ pub mod checkpoint;
 mod clock;
 mod cohesive;
 mod contacts;
+pub mod damping;
 mod deposition;
 mod energy;
 mod error;
+pub mod external;
 mod forces;
 pub mod guard;
 mod homogenize;
@@ -116,9 +127,11 @@ pub use background::{BackgroundPlate, PlatePressure};
 pub use builder::SimulationBuilder;
 pub use checkpoint::Checkpoint;
 pub use cohesive::{Bonds, bonds_from_adjacency, bonds_from_adjacency_with};
+pub use damping::NumericalDamping;
 pub use deposition::{Deposited, Deposition};
 pub use energy::EnergyLedger;
 pub use error::DemError;
+pub use external::{ExternalLoad, Programme};
 pub use guard::{Domain, GuardTrip, RunGuard, TripReason};
 pub use homogenize::snapshot;
 pub use observer::{Every, Flow, Observer, Outcome};
@@ -144,8 +157,8 @@ pub mod prelude {
     pub use crate::geom::{ConvexPolygon, Pose, Wall};
     pub use crate::integrate::{GearPc5, GearPc5Damped, Integrator, VelocityVerlet};
     pub use crate::{
-        BackgroundPlate, DemError, Domain, EnergyLedger, Every, Flow, Motion, Observer, Particle,
-        PlatePressure, RunGuard, Servo, ServoTarget, Simulation, SimulationView, StepEstimate,
-        WallMotion,
+        BackgroundPlate, DemError, Domain, EnergyLedger, Every, ExternalLoad, Flow, Motion,
+        NumericalDamping, Observer, Particle, PlatePressure, Programme, RunGuard, Servo,
+        ServoTarget, Simulation, SimulationView, StepEstimate, WallMotion,
     };
 }

@@ -3,7 +3,11 @@
 use dem_contact::Levels;
 use dem_geom::{InvalidValue, Wall, glam::DVec2};
 
-use crate::{BackgroundPlate, DemError, Motion, Particle, RunGuard, WallMotion};
+use crate::external::validate_loads;
+use crate::{
+    BackgroundPlate, DemError, ExternalLoad, Motion, NumericalDamping, Particle, RunGuard,
+    WallMotion,
+};
 
 /// Everything a scene holds besides its laws: particles, walls and their motion, the
 /// background plate, gravity, the time step and the neighbour search.
@@ -27,6 +31,10 @@ pub(crate) struct Scene {
     pub check_dt: bool,
     /// The run guard's limits (`None`: off).
     pub guard: Option<RunGuard>,
+    /// External forces and torques on particles.
+    pub loads: Vec<ExternalLoad>,
+    /// Numerical damping of the free particles.
+    pub damping: NumericalDamping,
 }
 
 impl Default for Scene {
@@ -44,6 +52,8 @@ impl Default for Scene {
             parallel: true,
             check_dt: true,
             guard: Some(RunGuard::default()),
+            loads: Vec::new(),
+            damping: NumericalDamping::None,
         }
     }
 }
@@ -98,6 +108,8 @@ impl Scene {
         for (index, p) in self.particles.iter().enumerate() {
             validate_particle(p).map_err(|source| DemError::InvalidParticle { index, source })?;
         }
+        validate_loads(&self.loads, n)?;
+        self.damping.validate()?;
         let mean_diameter = self
             .particles
             .iter()

@@ -14,7 +14,9 @@ use crate::bodies::{Bodies, Placement};
 use crate::bonds::BondSet;
 use crate::clock::Clock;
 use crate::contacts::ContactSet;
+use crate::damping::Damping;
 use crate::energy::{EnergyBook, LedgerInput};
+use crate::external::{ExternalLoad, load_power};
 use crate::guard::{Guard, GuardInput, GuardTrip};
 use crate::observer::due;
 use crate::particle::{PRESCRIBED_ALL, free_part};
@@ -30,8 +32,8 @@ use crate::{DemError, Flow, Observer};
 /// One [`step`](Self::step): predict (integrator) → walls move → neighbour-list update
 /// when some particle moved more than half the skin → contact forces, in parallel, one
 /// result per pair → bond forces → background plate → gravity and per-particle sums in a
-/// fixed order (the same bits on any number of threads) → correct (integrator) → bond
-/// events → energy ledger.
+/// fixed order (the same bits on any number of threads), external loads and numerical
+/// damping → correct (integrator) → bond events → energy ledger.
 ///
 /// ```
 /// use dem_core::prelude::*;
@@ -74,6 +76,10 @@ where
     pub(crate) plate: PlateContacts,
     /// Gravitational acceleration (m/s² in SI).
     pub(crate) gravity: DVec2,
+    /// External forces and torques on particles, in the order they were added.
+    pub(crate) loads: Vec<ExternalLoad>,
+    /// Numerical damping (no storage when off).
+    pub(crate) damping: Damping,
     pub(crate) clock: Clock,
     pub(crate) neighbours: NeighbourList,
     /// Candidate particle pairs: the law's history and the overlap warm start.
@@ -114,7 +120,8 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         self.walls.advance(dt);
         self.refresh_geometry();
         self.update_neighbours()?;
-        self.force_pass();
+        // The forces stand for the end of the step (the predicted positions).
+        self.force_pass(self.clock.time + dt);
         self.correct(dt);
         self.clock.tick();
         if let Some(released) = self.bonds.update(self.clock.steps) {
@@ -173,7 +180,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
     pub(crate) fn start(&mut self) -> Result<(), DemError> {
         self.refresh_geometry();
         self.update_neighbours()?;
-        self.force_pass();
+        self.force_pass(self.clock.time);
         for i in 0..self.dofs.len() {
             if self.bodies.prescribed[i] != PRESCRIBED_ALL {
                 let a = self.acceleration(i);
@@ -293,6 +300,13 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             bonds: self.bonds.responses(),
             wall_reactions: &self.walls.reaction,
             wall_velocities: &self.walls.velocity,
+            load_power: load_power(
+                &self.loads,
+                self.clock.time,
+                &self.bodies.prescribed,
+                &self.dofs,
+            ),
+            numerical_damping_rate: self.damping.dissipation_rate(&self.dofs),
         };
         self.energy.book(&input, dt);
     }

@@ -11,8 +11,8 @@
 //! | --- | --- |
 //! | `step`, `time_s` | steps taken, simulated time (s) |
 //! | `kinetic_J`, `elastic_J` | kinetic and stored elastic energy (J) |
-//! | `gravity_work_J`, `driver_work_J` | work of gravity and of the prescribed motions (J) |
-//! | `damping_dissipation_J`, `friction_dissipation_J`, `bond_dissipation_J` | energy dissipated (J) |
+//! | `gravity_work_J`, `driver_work_J`, `load_work_J` | work of gravity, of the prescribed motions and of the external loads (J) |
+//! | `damping_dissipation_J`, `friction_dissipation_J`, `bond_dissipation_J`, `numerical_damping_J` | energy dissipated (J) |
 //! | `balance_J` | kinetic + elastic + dissipated − external work (J): constant when the ledger accounts for everything |
 //! | `contacts`, `bonds`, `broken_bonds` | active contacts, intact bonds, bonds broken since the start |
 //! | `wall<k>_x_m`, `wall<k>_y_m` | wall k's point (a half-plane's `point`, a segment's `start`), m |
@@ -94,6 +94,9 @@ pub struct Row {
     /// Work done by prescribed motions and moving walls (J).
     #[serde(rename = "driver_work_J")]
     pub driver_work: f64,
+    /// Work done by the external loads (J).
+    #[serde(rename = "load_work_J")]
+    pub load_work: f64,
     /// Energy dissipated by viscous contact damping (J).
     #[serde(rename = "damping_dissipation_J")]
     pub damping_dissipation: f64,
@@ -103,6 +106,9 @@ pub struct Row {
     /// Energy dissipated by bond damage and failure (J).
     #[serde(rename = "bond_dissipation_J")]
     pub bond_dissipation: f64,
+    /// Energy taken out by numerical damping (J).
+    #[serde(rename = "numerical_damping_J")]
+    pub numerical_damping: f64,
     /// kinetic + elastic + dissipated − external work (J).
     #[serde(rename = "balance_J")]
     pub balance: f64,
@@ -115,16 +121,18 @@ pub struct Row {
 }
 
 /// The names of [`Row`]'s columns, in order.
-pub const ROW_COLUMNS: [&str; 13] = [
+pub const ROW_COLUMNS: [&str; 15] = [
     "step",
     "time_s",
     "kinetic_J",
     "elastic_J",
     "gravity_work_J",
     "driver_work_J",
+    "load_work_J",
     "damping_dissipation_J",
     "friction_dissipation_J",
     "bond_dissipation_J",
+    "numerical_damping_J",
     "balance_J",
     "contacts",
     "bonds",
@@ -148,6 +156,8 @@ impl Row {
             damping_dissipation,
             friction_dissipation,
             bond_dissipation,
+            load_work,
+            numerical_damping,
         } = *e;
         Self {
             step: sim.step_count(),
@@ -156,9 +166,11 @@ impl Row {
             elastic,
             gravity_work,
             driver_work,
+            load_work,
             damping_dissipation,
             friction_dissipation,
             bond_dissipation,
+            numerical_damping,
             balance: e.balance(),
             contacts: sim.contact_count(),
             bonds: sim.bond_count(),
@@ -223,8 +235,8 @@ impl CsvSeries {
     ///
     /// ```
     /// let h = dem_io::CsvSeries::header(1);
-    /// assert_eq!(h.len(), 13 + 6);
-    /// assert_eq!(h[13..], ["wall0_x_m", "wall0_y_m", "wall0_dx_m", "wall0_dy_m", "wall0_fx_N", "wall0_fy_N"]);
+    /// assert_eq!(h.len(), 15 + 6);
+    /// assert_eq!(h[15..], ["wall0_x_m", "wall0_y_m", "wall0_dx_m", "wall0_dy_m", "wall0_fx_N", "wall0_fy_N"]);
     /// ```
     pub fn header(walls: usize) -> Vec<String> {
         header(walls)

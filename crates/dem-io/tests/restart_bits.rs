@@ -415,3 +415,31 @@ fn the_damped_gear_integrator_resumes_bit_for_bit() {
     );
     assert_busy(&sim);
 }
+
+#[test]
+fn loads_and_numerical_damping_resume_bit_for_bit() {
+    // The gas pushed by a ramped force and torque on some particles and relaxed by local
+    // damping; at step 150 a constant load is added and the damping turned viscous, so
+    // both the programmes and the damping's forces of the last step cross the stop.
+    let make = || {
+        let mut sim = gas(feng_owen(), VelocityVerlet);
+        let ramp = Programme::ramp(0.0, 2e-3).unwrap();
+        sim.set_loads(vec![
+            ExternalLoad::new(vec![0, 5, 9], DVec2::new(0.02, 0.01), 1e-5).with_programme(ramp),
+        ])
+        .unwrap();
+        sim.set_damping(NumericalDamping::local(0.3).unwrap())
+            .unwrap();
+        sim.run(150, &mut ()).unwrap();
+        sim.add_load(ExternalLoad::new(vec![3], DVec2::new(0.0, -0.05), 0.0))
+            .unwrap();
+        sim.set_damping(NumericalDamping::viscous(20.0).unwrap())
+            .unwrap();
+        sim
+    };
+    let sim = stop_and_resume("loads-damping", make, 200, 500, true);
+    assert_busy(&sim);
+    let e = sim.energy();
+    assert!(e.load_work != 0.0, "the loads did no work");
+    assert!(e.numerical_damping > 0.0, "the damping took nothing out");
+}
