@@ -44,7 +44,7 @@
 //! drop(csv);
 //!
 //! let mut reader = csv::Reader::from_path(&path).unwrap();
-//! assert_eq!(&reader.headers().unwrap()[16], "wall0_dy_m");
+//! assert_eq!(&reader.headers().unwrap()[18], "wall0_dy_m");
 //! let rows: Vec<Row> = reader.deserialize().map(Result::unwrap).collect();
 //! assert_eq!(rows.iter().map(|r| r.step).collect::<Vec<_>>(), [0, 10, 20, 30]);
 //! assert_eq!(rows[3].kinetic, sim.energy().kinetic);
