@@ -272,7 +272,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             self.bonds.clone(),
             self.plate.clone(),
         );
-        self.force_pass();
+        self.force_pass(self.clock.time);
         self.particle_contacts.restore_histories(saved.0);
         self.wall_contacts.restore_histories(saved.1);
         self.bonds.restore_data(saved.2);

@@ -588,6 +588,7 @@ fn throughput(e: &EnergyLedger) -> f64 {
         + e.dissipated().abs()
         + e.gravity_work.abs()
         + e.driver_work.abs()
+        + e.load_work.abs()
         + e.removed.abs()
 }
 

@@ -122,7 +122,8 @@ pub const MAGIC: [u8; 8] = *b"DEM-CKPT";
 /// The version of the checkpoint format this build writes and reads. It changes whenever
 /// the layout of the file or of the saved state changes (2: the energy ledger keeps the
 /// last step's dashpot and driver powers for the trapezoid rule; 3: removed particles,
-/// the ledger's `removed` energy and the guard's choice for particles that leave).
+/// the ledger's `removed` energy and the guard's choice for particles that leave;
+/// external loads and numerical damping, with their ledger terms and powers).
 ///
 /// ```
 /// assert_eq!(dem_io::FORMAT_VERSION, 3);

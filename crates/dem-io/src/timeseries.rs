@@ -11,8 +11,8 @@
 //! | --- | --- |
 //! | `step`, `time_s` | steps taken, simulated time (s) |
 //! | `kinetic_J`, `elastic_J` | kinetic and stored elastic energy (J) |
-//! | `gravity_work_J`, `driver_work_J` | work of gravity and of the prescribed motions (J) |
-//! | `damping_dissipation_J`, `friction_dissipation_J`, `bond_dissipation_J` | energy dissipated (J) |
+//! | `gravity_work_J`, `driver_work_J`, `load_work_J` | work of gravity, of the prescribed motions and of the external loads (J) |
+//! | `damping_dissipation_J`, `friction_dissipation_J`, `bond_dissipation_J`, `numerical_damping_J` | energy dissipated (J) |
 //! | `removed_J` | energy carried out by removed particles (J) |
 //! | `balance_J` | kinetic + elastic + dissipated + removed − external work (J): constant when the ledger accounts for everything |
 //! | `contacts`, `bonds`, `broken_bonds` | active contacts, intact bonds, bonds broken since the start |
@@ -45,7 +45,7 @@
 //! drop(csv);
 //!
 //! let mut reader = csv::Reader::from_path(&path).unwrap();
-//! assert_eq!(&reader.headers().unwrap()[17], "wall0_dy_m");
+//! assert_eq!(&reader.headers().unwrap()[19], "wall0_dy_m");
 //! let rows: Vec<Row> = reader.deserialize().map(Result::unwrap).collect();
 //! assert_eq!(rows.iter().map(|r| r.step).collect::<Vec<_>>(), [0, 10, 20, 30]);
 //! assert_eq!(rows[3].kinetic, sim.energy().kinetic);
@@ -95,6 +95,9 @@ pub struct Row {
     /// Work done by prescribed motions and moving walls (J).
     #[serde(rename = "driver_work_J")]
     pub driver_work: f64,
+    /// Work done by the external loads (J).
+    #[serde(rename = "load_work_J")]
+    pub load_work: f64,
     /// Energy dissipated by viscous contact damping (J).
     #[serde(rename = "damping_dissipation_J")]
     pub damping_dissipation: f64,
@@ -104,6 +107,9 @@ pub struct Row {
     /// Energy dissipated by bond damage and failure (J).
     #[serde(rename = "bond_dissipation_J")]
     pub bond_dissipation: f64,
+    /// Energy taken out by numerical damping (J).
+    #[serde(rename = "numerical_damping_J")]
+    pub numerical_damping: f64,
     /// Energy carried out by removed particles (J).
     #[serde(rename = "removed_J")]
     pub removed: f64,
@@ -119,16 +125,18 @@ pub struct Row {
 }
 
 /// The names of [`Row`]'s columns, in order.
-pub const ROW_COLUMNS: [&str; 14] = [
+pub const ROW_COLUMNS: [&str; 16] = [
     "step",
     "time_s",
     "kinetic_J",
     "elastic_J",
     "gravity_work_J",
     "driver_work_J",
+    "load_work_J",
     "damping_dissipation_J",
     "friction_dissipation_J",
     "bond_dissipation_J",
+    "numerical_damping_J",
     "removed_J",
     "balance_J",
     "contacts",
@@ -153,6 +161,8 @@ impl Row {
             damping_dissipation,
             friction_dissipation,
             bond_dissipation,
+            load_work,
+            numerical_damping,
             removed,
         } = *e;
         Self {
@@ -162,9 +172,11 @@ impl Row {
             elastic,
             gravity_work,
             driver_work,
+            load_work,
             damping_dissipation,
             friction_dissipation,
             bond_dissipation,
+            numerical_damping,
             removed,
             balance: e.balance(),
             contacts: sim.contact_count(),
@@ -230,8 +242,8 @@ impl CsvSeries {
     ///
     /// ```
     /// let h = dem_io::CsvSeries::header(1);
-    /// assert_eq!(h.len(), 14 + 6);
-    /// assert_eq!(h[14..], ["wall0_x_m", "wall0_y_m", "wall0_dx_m", "wall0_dy_m", "wall0_fx_N", "wall0_fy_N"]);
+    /// assert_eq!(h.len(), 16 + 6);
+    /// assert_eq!(h[16..], ["wall0_x_m", "wall0_y_m", "wall0_dx_m", "wall0_dy_m", "wall0_fx_N", "wall0_fy_N"]);
     /// ```
     pub fn header(walls: usize) -> Vec<String> {
         header(walls)

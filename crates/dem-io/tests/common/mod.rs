@@ -101,6 +101,8 @@ where
         e.bond_dissipation,
         e.gravity_work,
         e.driver_work,
+        e.load_work,
+        e.numerical_damping,
         e.removed,
     ]);
     for r in sim.removed() {
