@@ -6,7 +6,7 @@ use crate::InvalidValue;
 
 /// The two sides of a contact: two particles, or a particle and a wall. Laws may use the
 /// indices to look up per-particle data of their own (e.g. a softer particle).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum ContactPair {
     /// Particles `i < j`; the normal points from `i` to `j`.
     Particles(u32, u32),

@@ -224,3 +224,29 @@ impl<B: CohesionModel> BondSet<B> {
         Ok(())
     }
 }
+
+impl<B: CohesionModel> BondSet<B> {
+    /// Adds `bonds` (sorted, none of them in the set), keeping the set sorted; the new
+    /// bonds start intact with a zero response.
+    pub(crate) fn insert(&mut self, bonds: Vec<([u32; 2], B::Bond)>) {
+        let old = std::mem::replace(self, Self::new(Vec::new()));
+        let (broken, events) = (old.broken, old.events);
+        let fresh = (BondResponse::default(), BondStatus::Intact);
+        let mut old = (old.pairs.into_iter().zip(old.data))
+            .zip(old.responses.into_iter().zip(old.status))
+            .peekable();
+        let mut new = bonds.into_iter().map(|b| (b, fresh)).peekable();
+        while let Some(((pair, bond), (response, status))) = match (old.peek(), new.peek()) {
+            (Some(o), Some(n)) if o.0.0 < n.0.0 => old.next(),
+            (Some(_), None) => old.next(),
+            _ => new.next(),
+        } {
+            self.pairs.push(pair);
+            self.data.push(bond);
+            self.responses.push(response);
+            self.status.push(status);
+        }
+        self.broken = broken;
+        self.events = events;
+    }
+}

@@ -407,7 +407,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> SimulationBuilder<C, B, I> 
 
 /// Checks the bonds against a scene of `n` particles and sorts them by pair, so that they
 /// can be matched with the sorted candidate pairs.
-fn checked_bonds<T>(
+pub(crate) fn checked_bonds<T>(
     mut bonds: Vec<([u32; 2], T)>,
     n: usize,
 ) -> Result<Vec<([u32; 2], T)>, DemError> {
@@ -484,6 +484,7 @@ fn assemble<C: ContactLaw, B: CohesionModel, I: Integrator>(
         particle_contacts: ContactSet::default(),
         wall_contacts: ContactSet::default(),
         bonds: BondSet::new(bonds),
+        contact_events: Default::default(),
         energy,
         parallel: scene.parallel,
         check_dt: scene.check_dt,

@@ -16,8 +16,9 @@
 //! of freedom, the integrator's history, the forces of the last step and the centres the
 //! last step placed the particles at; both contact sets (pairs, the law's history, the
 //! overlap warm starts, the last results); the bonds (pairs, the model's data, responses,
-//! statuses, the last step's events, the broken count); the walls (geometry, motions,
-//! displacements, velocities, reactions, servo integrals, where they were when listed);
+//! statuses, the last step's events, the broken count); the contact events of the last
+//! step; the walls (geometry, motions, displacements, velocities, reactions, servo
+//! integrals, where they were when listed);
 //! the background plate's springs, pressures and last results; gravity; the clock (Δt, t,
 //! steps); the energy ledger and its gravity reference; the run guard (limits, domain, the
 //! balance's reference and the largest energy seen); the settings (parallel, the Δt
@@ -28,8 +29,9 @@
 //! about the centroid, the equal-area diameters and bounding radii (from the shapes); the
 //! neighbour list's grids and pairs (from the centres and radii of its last rebuild, which
 //! are saved, so it rebuilds at the same steps); the plate's quadrature (from the shapes);
-//! which candidate pairs the bonds switch off; the guard's particle areas, energy floor
-//! and whether the law balances; the rotated vertices (refreshed at the start of every
+//! which candidate pairs the bonds switch off; the pairs that touched at the last step
+//! (the active pairs of the saved results, which the next step's contact events compare
+//! with); the guard's particle areas, energy floor and whether the law balances; the rotated vertices (refreshed at the start of every
 //! step before they are read).
 //!
 //! ## Why a checkpoint type, and not serde on `Simulation`
@@ -92,6 +94,7 @@ use crate::bonds::BondSet;
 use crate::clock::Clock;
 use crate::contacts::ContactSet;
 use crate::energy::EnergyBook;
+use crate::events::ContactEvents;
 use crate::guard::{Guard, energy_floor};
 use crate::particle::PRESCRIBED_ALL;
 use crate::walls::Walls;
@@ -145,6 +148,7 @@ pub struct Checkpoint<C: ContactLaw, B: CohesionModel, I: Integrator> {
     particle_contacts: ContactSet<(C::State, OverlapCache)>,
     wall_contacts: ContactSet<C::State>,
     bonds: BondSet<B>,
+    contact_events: ContactEvents,
     energy: EnergyBook,
     parallel: bool,
     check_dt: bool,
@@ -251,6 +255,7 @@ where
             particle_contacts: self.particle_contacts.clone(),
             wall_contacts: self.wall_contacts.clone(),
             bonds: self.bonds.clone(),
+            contact_events: self.contact_events.clone(),
             energy: self.energy,
             parallel: self.parallel,
             check_dt: self.check_dt,
@@ -329,6 +334,9 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         c.wall_contacts
             .check_loaded("wall contacts", n, c.walls.len(), false)?;
         c.bonds.check_loaded(n)?;
+        c.contact_events.check_loaded(n, c.walls.len())?;
+        let mut contact_events = c.contact_events;
+        contact_events.restore(&c.particle_contacts, &c.wall_contacts);
         c.energy.check_loaded()?;
         let mut guard = c.guard;
         if let Some(g) = &mut guard {
@@ -356,6 +364,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             particle_contacts: c.particle_contacts,
             wall_contacts: c.wall_contacts,
             bonds: c.bonds,
+            contact_events,
             energy: c.energy,
             parallel: c.parallel,
             check_dt: c.check_dt,

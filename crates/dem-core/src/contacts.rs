@@ -173,6 +173,13 @@ impl<S> ContactSet<S> {
     }
 }
 
+impl<S> ContactSet<S> {
+    /// Switches every pair's contact on (no other interaction carries any).
+    pub(crate) fn unsuppress_all(&mut self) {
+        self.suppressed.clear();
+    }
+}
+
 /// Moves `old_states` of the pairs that stay in the new (sorted) list, resets the others.
 fn carry_states<S: Default + Clone>(
     old_pairs: &[[u32; 2]],

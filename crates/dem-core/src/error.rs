@@ -56,6 +56,17 @@ pub enum DemError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// The cohesion model refused the bond [`glue_bonds`](crate::glue_bonds) made for a
+    /// pair from its current configuration.
+    #[error("gluing particles {i} and {j}: {source}")]
+    Glue {
+        /// First particle.
+        i: u32,
+        /// Second particle.
+        j: u32,
+        /// Why the model refused it.
+        source: CohesionError,
+    },
     /// A wall of the scene is unusable (built field by field with a normal that is not a
     /// unit vector, say).
     #[error("wall {index}: {source}")]

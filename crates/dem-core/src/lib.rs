@@ -93,7 +93,9 @@ mod contacts;
 mod deposition;
 mod energy;
 mod error;
+mod events;
 mod forces;
+pub mod glue;
 pub mod guard;
 mod homogenize;
 mod loading;
@@ -119,13 +121,14 @@ pub use cohesive::{Bonds, bonds_from_adjacency, bonds_from_adjacency_with};
 pub use deposition::{Deposited, Deposition};
 pub use energy::EnergyLedger;
 pub use error::DemError;
+pub use glue::{glue_bonds, glue_bonds_with};
 pub use guard::{Domain, GuardTrip, RunGuard, TripReason};
 pub use homogenize::snapshot;
 pub use observer::{Every, Flow, Observer, Outcome};
 pub use particle::{Motion, Particle};
 pub use sim::Simulation;
 pub use step_estimate::{ModeMotion, ModeSource, StepEstimate};
-pub use view::{BondEvent, BondInfo, ContactInfo, SimulationView};
+pub use view::{BondEvent, BondInfo, ContactChange, ContactEvent, ContactInfo, SimulationView};
 pub use walls::{Servo, ServoTarget, WallMotion};
 
 /// The names most programs need.

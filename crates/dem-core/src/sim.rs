@@ -15,6 +15,7 @@ use crate::bonds::BondSet;
 use crate::clock::Clock;
 use crate::contacts::ContactSet;
 use crate::energy::{EnergyBook, LedgerInput};
+use crate::events::ContactEvents;
 use crate::guard::{Guard, GuardInput, GuardTrip};
 use crate::observer::due;
 use crate::particle::{PRESCRIBED_ALL, free_part};
@@ -81,6 +82,8 @@ where
     /// Candidate particle–wall pairs `[particle, wall]`.
     pub(crate) wall_contacts: ContactSet<C::State>,
     pub(crate) bonds: BondSet<B>,
+    /// The contacts that began and ended in the last step.
+    pub(crate) contact_events: ContactEvents,
     pub(crate) energy: EnergyBook,
     pub(crate) parallel: bool,
     /// Whether Δt is checked against the stable step (off with `unchecked_dt`).
@@ -117,6 +120,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         self.force_pass();
         self.correct(dt);
         self.clock.tick();
+        self.record_contact_events();
         if let Some(released) = self.bonds.update(self.clock.steps) {
             self.energy.release(released);
             // Broken pairs interact by contact from the next step on.
@@ -174,6 +178,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         self.refresh_geometry();
         self.update_neighbours()?;
         self.force_pass();
+        self.record_contact_events();
         for i in 0..self.dofs.len() {
             if self.bodies.prescribed[i] != PRESCRIBED_ALL {
                 let a = self.acceleration(i);

@@ -115,12 +115,13 @@ pub const MAGIC: [u8; 8] = *b"DEM-CKPT";
 
 /// The version of the checkpoint format this build writes and reads. It changes whenever
 /// the layout of the file or of the saved state changes (2: the energy ledger keeps the
-/// last step's dashpot and driver powers for the trapezoid rule).
+/// last step's dashpot and driver powers for the trapezoid rule; 3: the contact events of
+/// the last step).
 ///
 /// ```
-/// assert_eq!(dem_io::FORMAT_VERSION, 2);
+/// assert_eq!(dem_io::FORMAT_VERSION, 3);
 /// ```
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Bytes before the body: magic, version, body length.
 const PREAMBLE: usize = 8 + 4 + 8;

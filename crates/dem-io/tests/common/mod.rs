@@ -120,5 +120,8 @@ where
     for e in sim.bond_events() {
         bits.extend([e.step, u64::from(e.pair[0]), u64::from(e.pair[1])]);
     }
+    for e in sim.contact_events() {
+        bits.extend(format!("{e:?}").bytes().map(u64::from));
+    }
     bits
 }
