@@ -317,3 +317,46 @@ fn a_glued_column_carries_tension_a_loose_one_cannot() {
         m * 9.81
     );
 }
+
+#[test]
+fn an_interface_takes_over_the_contacts_it_glues_and_the_balance_holds() {
+    use dem_core::cohesion::{InterfaceParameters, SofteningInterface};
+    use dem_core::{ContactChange, ContactEvent};
+    let loose = settled_pack();
+    // The Feng–Owen energy ½·E·A₀² of the two columns' contacts, face to face (A₀ = H·δ,
+    // δ the overlap depth from the centres): the interfaces carry these contacts from now
+    // on, so it leaves the elastic term and is booked as released.
+    let depth = |i: usize, j: usize| loose.position(i).y + H - loose.position(j).y;
+    let stored: f64 = [(0, 2), (1, 3)]
+        .map(|(i, j)| 0.5 * 1e9 * (H * depth(i, j)).powi(2))
+        .iter()
+        .sum();
+    let balance = loose.energy().balance();
+    let released_before = loose.energy().bond_dissipation;
+    let model = SofteningInterface::new(InterfaceParameters::concrete_matrix());
+    let bonds = glue_bonds(&loose, &model, 5e-5, 1.0).unwrap();
+    assert_eq!(bonds.len(), 6);
+    let mut glued = loose.with_cohesion(model);
+    glued.add_bonds(bonds).unwrap();
+    let released = glued.energy().bond_dissipation - released_before;
+    // δ ≈ 1e-5 m from coordinates of 1e-2 m: 1e-13 relative round-off; allow 1e-9.
+    assert!(
+        (released - stored).abs() < 1e-9 * stored,
+        "{released} vs {stored}"
+    );
+    glued.step().unwrap();
+    let step = glued.step_count();
+    let ended = |i, j| ContactEvent {
+        step,
+        pair: ContactPair::Particles(i, j),
+        change: ContactChange::Ended,
+    };
+    assert_eq!(glued.contact_events(), [ended(0, 2), ended(1, 3)]);
+    glued.run(5_000, &mut ()).unwrap();
+    assert_eq!(glued.broken_bond_count(), 0);
+    // The weight moves from the contacts onto the stiffer interfaces (k_n·H·t = 2e10 N/m):
+    // the pack shifts by ~5e-11 m and the balance holds to the integrator's error, far
+    // below the 1e-5 J of stored and gravitational energy (allow 1e-12 J).
+    let drift = (glued.energy().balance() - balance).abs();
+    assert!(drift < 1e-12, "balance drifted by {drift:e} J");
+}
