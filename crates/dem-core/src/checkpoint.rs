@@ -16,11 +16,12 @@
 //! of freedom, the integrator's history, the forces of the last step and the centres the
 //! last step placed the particles at; both contact sets (pairs, the law's history, the
 //! overlap warm starts, the last results); the bonds (pairs, the model's data, responses,
-//! statuses, the last step's events, the broken count); the walls (geometry, motions,
-//! displacements, velocities, reactions, servo integrals, where they were when listed);
-//! the background plate's springs, pressures and last results; gravity; the external loads
-//! and their programmes; the numerical damping and its forces of the last step (the ledger
-//! books them at the end-of-step velocities); the clock (Δt, t,
+//! statuses, the last step's events, the broken count); the contact events of the last
+//! step; the walls (geometry, motions, displacements, velocities, reactions, servo
+//! integrals, where they were when listed); the background plate's springs, pressures
+//! and last results; gravity; the external loads and their programmes; the numerical
+//! damping and its forces of the last step (the ledger books them at the end-of-step
+//! velocities); the clock (Δt, t,
 //! steps); the energy ledger and its gravity reference; the run guard (limits, domain, the
 //! balance's reference and the largest energy seen, what to do with a particle that
 //! leaves); the removals' records; the settings (parallel, the Δt check). The results of the last step are saved because the views, the guard and the
@@ -31,7 +32,9 @@
 //! neighbour list's grids and pairs (from the centres and radii of its last rebuild, which
 //! are saved, so it rebuilds at the same steps); the plate's quadrature (from the shapes);
 //! which candidate pairs the bonds switch off; which particles are removed (from the
-//! records); the guard's particle areas, energy floor and whether the law balances; the rotated vertices (refreshed at the start of every
+//! records); the pairs that touched at the last step (the active pairs of the saved
+//! results, which the next step's contact events compare with); the guard's particle
+//! areas, energy floor and whether the law balances; the rotated vertices (refreshed at the start of every
 //! step before they are read).
 //!
 //! ## Why a checkpoint type, and not serde on `Simulation`
@@ -98,6 +101,7 @@ use crate::contacts::ContactSet;
 use crate::damping::Damping;
 use crate::energy::EnergyBook;
 use crate::external::{ExternalLoad, validate_loads};
+use crate::events::ContactEvents;
 use crate::guard::{Guard, energy_floor};
 use crate::particle::PRESCRIBED_ALL;
 use crate::removal::Removals;
@@ -154,6 +158,7 @@ pub struct Checkpoint<C: ContactLaw, B: CohesionModel, I: Integrator> {
     particle_contacts: ContactSet<(C::State, OverlapCache)>,
     wall_contacts: ContactSet<C::State>,
     bonds: BondSet<B>,
+    contact_events: ContactEvents,
     energy: EnergyBook,
     parallel: bool,
     check_dt: bool,
@@ -263,6 +268,7 @@ where
             particle_contacts: self.particle_contacts.clone(),
             wall_contacts: self.wall_contacts.clone(),
             bonds: self.bonds.clone(),
+            contact_events: self.contact_events.clone(),
             energy: self.energy,
             parallel: self.parallel,
             check_dt: self.check_dt,
@@ -347,6 +353,9 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
         c.wall_contacts
             .check_loaded("wall contacts", n, c.walls.len(), false)?;
         c.bonds.check_loaded(n)?;
+        c.contact_events.check_loaded(n, c.walls.len())?;
+        let mut contact_events = c.contact_events;
+        contact_events.restore(&c.particle_contacts, &c.wall_contacts);
         c.energy.check_loaded()?;
         let mut guard = c.guard;
         if let Some(g) = &mut guard {
@@ -376,6 +385,7 @@ impl<C: ContactLaw, B: CohesionModel, I: Integrator> Simulation<C, B, I> {
             particle_contacts: c.particle_contacts,
             wall_contacts: c.wall_contacts,
             bonds: c.bonds,
+            contact_events,
             energy: c.energy,
             parallel: c.parallel,
             check_dt: c.check_dt,

@@ -105,7 +105,9 @@ mod edit;
 mod energy;
 mod error;
 pub mod external;
+mod events;
 mod forces;
+pub mod glue;
 pub mod guard;
 mod homogenize;
 mod loading;
@@ -134,6 +136,7 @@ pub use deposition::{Deposited, Deposition};
 pub use energy::EnergyLedger;
 pub use error::DemError;
 pub use external::{ExternalLoad, Programme};
+pub use glue::{glue_bonds, glue_bonds_with};
 pub use guard::{Domain, GuardTrip, RunGuard, TripReason};
 pub use homogenize::snapshot;
 pub use observer::{Every, Flow, Observer, Outcome};
@@ -141,7 +144,7 @@ pub use particle::{Motion, Particle};
 pub use removal::{Leaving, Removal};
 pub use sim::Simulation;
 pub use step_estimate::{ModeMotion, ModeSource, StepEstimate};
-pub use view::{BondEvent, BondInfo, ContactInfo, SimulationView};
+pub use view::{BondEvent, BondInfo, ContactChange, ContactEvent, ContactInfo, SimulationView};
 pub use walls::{Servo, ServoTarget, WallMotion};
 
 /// The names most programs need.
