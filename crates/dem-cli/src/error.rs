@@ -60,6 +60,10 @@ pub enum SceneError {
     /// continued; the message names the file.
     #[error(transparent)]
     Output(#[from] dem_io::OutputError),
+    /// A plot of `[output] plots` could not be drawn or written; the message names the
+    /// plot or the file.
+    #[error(transparent)]
+    Plot(#[from] dem_plot::PlotError),
     /// A checkpoint could not be written or read.
     #[error("{path}: {source}")]
     Checkpoint {

@@ -244,6 +244,8 @@ impl SceneFile {
                 csv: o.csv_every.map(|every| (every, o.energy_csv.clone())),
                 vtk_every: o.vtk_every,
                 checkpoint_every: o.checkpoint_every,
+                plots: o.plots.clone(),
+                title: self.scene.title.clone(),
                 scene: self.text.clone(),
                 scene_path: self.path.as_ref().map(|p| p.display().to_string()),
             }),

@@ -19,7 +19,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use crate::prepare::{Cohesion, Length, Normal, Prepared, Tangential};
-use crate::scene::IntegratorSpec;
+use crate::scene::{IntegratorSpec, PlotKind, PlotsSpec};
 use crate::{RunFile, SceneError};
 
 /// What to do with the built simulation.
@@ -146,6 +146,8 @@ pub struct RunReport {
     pub vtk: Option<(PathBuf, usize)>,
     /// The checkpoint written last.
     pub checkpoint: Option<PathBuf>,
+    /// The plots written at the end (`[output] plots`).
+    pub plots: Vec<PathBuf>,
 }
 
 impl std::fmt::Display for RunReport {
@@ -200,6 +202,9 @@ impl std::fmt::Display for RunReport {
                 path.display()
             )?;
         }
+        for path in &self.plots {
+            write!(f, "\nwrote {}", path.display())?;
+        }
         Ok(())
     }
 }
@@ -217,6 +222,9 @@ pub(crate) struct Output {
     pub csv: Option<(u64, String)>,
     pub vtk_every: Option<u64>,
     pub checkpoint_every: Option<u64>,
+    /// The plots written at the end, and the scene's title for them.
+    pub plots: PlotsSpec,
+    pub title: Option<String>,
     /// The scene's text, for the run file beside the checkpoint.
     pub scene: String,
     pub scene_path: Option<String>,
@@ -226,6 +234,10 @@ pub(crate) struct Output {
 pub(crate) const CHECKPOINT_FILE: &str = "checkpoint.ckpt";
 /// The VTK series' folder in the output folder.
 pub(crate) const VTK_DIR: &str = "vtk";
+/// The plots' file names in the output folder.
+pub(crate) const ENERGY_PLOT: &str = "energy.svg";
+pub(crate) const SPECIMEN_PLOT: &str = "specimen.svg";
+pub(crate) const CRACKS_PLOT: &str = "cracks.svg";
 
 /// The scene's choices onto the library's types: the normal law.
 pub(crate) fn dispatch(
@@ -413,6 +425,11 @@ fn run<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
     // Displacements and broken bonds are measured from the start of the run, also when
     // it is resumed: the scene built again is that start.
     let mut reference = Reference::of(&start);
+    let start_positions: Vec<DVec2> = (0..start.particle_count())
+        .map(|i| start.position(i))
+        .collect();
+    let start_poses = dem_plot::poses(&start);
+    let reference_bonds = reference.bonds().to_vec();
     if let Some(specimen) = &p.specimen {
         reference = reference.with_groups(specimen.groups())?;
     }
@@ -522,9 +539,29 @@ fn run<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
         bar.set_position(s.step_count());
         bar.set_message(format!("{:.5}", s.time()));
     });
+    // The energy chart's samples: at the CSV's rows, else about 500 over the run.
+    let plots = output.as_ref().map(|o| o.plots.clone()).unwrap_or_default();
+    let mut energy: Vec<(f64, EnergyLedger)> = vec![(sim.time(), *sim.energy())];
+    let energy_every = if plots.wants(PlotKind::Energy) {
+        output
+            .as_ref()
+            .and_then(|o| Some(o.csv.as_ref()?.0))
+            .unwrap_or((steps / 500).max(1))
+    } else {
+        u64::MAX
+    };
+    let record_energy = Every::new(energy_every, |s: &Simulation<C, B, I>| {
+        energy.push((s.time(), *s.energy()));
+    });
     let taken = sim.run(
         to_go,
-        &mut (write_csv, write_vtk, write_checkpoint, progress),
+        &mut (
+            write_csv,
+            write_vtk,
+            write_checkpoint,
+            progress,
+            record_energy,
+        ),
     );
     bar.finish_and_clear();
     let taken = taken.map_err(|e| SceneError::simulation("the run", e))?;
@@ -534,6 +571,31 @@ fn run<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
     {
         save(path, &sim)?;
     }
+    let plots = match &dir {
+        Some(dir) => {
+            let csv_path = csv.as_ref().map(|c| c.path().to_path_buf());
+            let title = output
+                .as_ref()
+                .and_then(|o| o.title.clone())
+                .unwrap_or_else(|| "dem run".to_owned());
+            let start = Start {
+                positions: &start_positions,
+                poses: &start_poses,
+                bonds: reference_bonds,
+            };
+            write_plots(
+                &sim,
+                p,
+                &plots,
+                dir,
+                &title,
+                energy,
+                csv_path.as_deref(),
+                &start,
+            )?
+        }
+        None => Vec::new(),
+    };
     Ok(Outcome::Ran(RunReport {
         check,
         steps: taken,
@@ -545,5 +607,111 @@ fn run<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
         csv: csv.map(|c| (c.path().to_path_buf(), c.rows())),
         vtk: vtk.map(|v| (v.pvd_path(), v.frame_count())),
         checkpoint: saving.map(|(path, _)| path),
+        plots,
     }))
+}
+
+/// The state at the start of the run, which the plots compare with.
+struct Start<'a> {
+    positions: &'a [DVec2],
+    poses: &'a [Pose],
+    /// The bonds then, sorted.
+    bonds: Vec<[u32; 2]>,
+}
+
+/// Writes the plots of `plots` into `dir` and returns their files: the energy chart
+/// (from the CSV when the run wrote one, so that a resumed run's chart covers the whole
+/// run; else from `energy`), the specimen at the end coloured by the displacement since
+/// the start, and the crack pattern when the scene has bonds.
+#[allow(clippy::too_many_arguments)]
+fn write_plots<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
+    sim: &Simulation<C, B, I>,
+    p: &Prepared,
+    plots: &PlotsSpec,
+    dir: &Path,
+    title: &str,
+    energy: Vec<(f64, EnergyLedger)>,
+    csv: Option<&Path>,
+    start: &Start<'_>,
+) -> Result<Vec<PathBuf>, SceneError> {
+    let mut written = Vec::new();
+    if plots.wants(PlotKind::Energy) {
+        let samples = match csv {
+            Some(path) => energy_from_csv(path)?,
+            None => energy,
+        };
+        let path = dir.join(ENERGY_PLOT);
+        let mut chart =
+            dem_plot::LineChart::new(format!("{title}: energy"), "time (s)", "energy (J)");
+        chart.series = dem_plot::energy_series(&samples);
+        dem_plot::write_line_chart(&path, &chart)?;
+        written.push(path);
+    }
+    let polygons = dem_plot::polygons(sim);
+    if plots.wants(PlotKind::Specimen) {
+        let path = dir.join(SPECIMEN_PLOT);
+        let field = dem_plot::Field::new(
+            dem_plot::displacements(sim, start.positions),
+            "displacement since the start (m)",
+        );
+        let plot = dem_plot::SpecimenPlot::new(
+            format!("{title}: t = {:.6} s", sim.time()),
+            polygons.clone(),
+        )
+        .fill(dem_plot::Fill::Field(field))
+        .clipped_walls(sim.walls());
+        dem_plot::write_specimen(&path, &plot)?;
+        written.push(path);
+    }
+    if plots.wants(PlotKind::Cracks) && !start.bonds.is_empty() {
+        let path = dir.join(CRACKS_PLOT);
+        let broken = dem_plot::broken_bonds(&start.bonds, sim);
+        let cracks = match &p.specimen {
+            Some(specimen) => dem_plot::shared_edge_segments(
+                specimen.adjacency(),
+                start.poses,
+                &dem_plot::poses(sim),
+                &broken,
+            ),
+            None => dem_plot::centroid_segments(sim, &broken),
+        };
+        let plot = dem_plot::crack_pattern(
+            format!(
+                "{title}: {} broken bonds at t = {:.6} s",
+                broken.len(),
+                sim.time()
+            ),
+            polygons,
+            cracks,
+        )
+        .clipped_walls(sim.walls());
+        dem_plot::write_specimen(&path, &plot)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// The energy ledger's rows of the CSV time series `path`.
+fn energy_from_csv(path: &Path) -> Result<Vec<(f64, EnergyLedger)>, SceneError> {
+    let csv_error = |source| dem_io::OutputError::Csv {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut reader = csv::Reader::from_path(path).map_err(csv_error)?;
+    reader
+        .deserialize::<dem_io::Row>()
+        .map(|row| {
+            let r = row.map_err(csv_error)?;
+            let e = EnergyLedger {
+                kinetic: r.kinetic,
+                elastic: r.elastic,
+                gravity_work: r.gravity_work,
+                driver_work: r.driver_work,
+                damping_dissipation: r.damping_dissipation,
+                friction_dissipation: r.friction_dissipation,
+                bond_dissipation: r.bond_dissipation,
+            };
+            Ok((r.time_s, e))
+        })
+        .collect()
 }

@@ -514,7 +514,8 @@ impl<'de> Deserialize<'de> for DtSpec {
     }
 }
 
-/// `[output]`: the CSV time series, the VTK series for ParaView and the checkpoints.
+/// `[output]`: the CSV time series, the VTK series for ParaView, the checkpoints and the
+/// plots.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
@@ -537,6 +538,62 @@ pub struct OutputSpec {
     /// at the end of the run), ≥ 1, which `dem resume` continues. Default: none.
     #[serde(default)]
     pub checkpoint_every: Option<u64>,
+    /// The SVG plots written at the end of the run: `true` for all that apply, or a list
+    /// of `"energy"`, `"specimen"`, `"cracks"`. Default: none.
+    #[serde(default)]
+    pub plots: PlotsSpec,
+}
+
+/// A plot `dem run` can write at the end of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlotKind {
+    /// `energy.svg`: the energy ledger's terms against time.
+    Energy,
+    /// `specimen.svg`: the particles at the end, coloured by their displacement.
+    Specimen,
+    /// `cracks.svg`: the broken bonds over the pale specimen (scenes with bonds).
+    Cracks,
+}
+
+/// `plots`: `true` (all that apply), `false` (none) or a list of [`PlotKind`]s.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PlotsSpec(pub Vec<PlotKind>);
+
+impl PlotsSpec {
+    /// Whether `kind` is asked for.
+    pub fn wants(&self, kind: PlotKind) -> bool {
+        self.0.contains(&kind)
+    }
+}
+
+impl<'de> Deserialize<'de> for PlotsSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = PlotsSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("true, false or a list of \"energy\", \"specimen\", \"cracks\"")
+            }
+            fn visit_bool<E: de::Error>(self, v: bool) -> Result<PlotsSpec, E> {
+                Ok(PlotsSpec(if v {
+                    vec![PlotKind::Energy, PlotKind::Specimen, PlotKind::Cracks]
+                } else {
+                    Vec::new()
+                }))
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<PlotsSpec, A::Error> {
+                let mut kinds = Vec::new();
+                while let Some(k) = seq.next_element::<PlotKind>()? {
+                    if !kinds.contains(&k) {
+                        kinds.push(k);
+                    }
+                }
+                Ok(PlotsSpec(kinds))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 fn one() -> f64 {

@@ -340,3 +340,81 @@ fn output_intervals_must_be_positive() {
         assert_eq!(e.key(), Some(format!("output.{key}").as_str()), "{e}");
     }
 }
+
+#[test]
+fn plots_are_written_at_the_end_of_a_run_and_named() {
+    let out = scratch("plots");
+    let scene = SMALL.replace("[output]\n", "title = \"ten hexagons\"\n[output]\nplots = true\n");
+    // The title is a top-level key: move it before the first table.
+    let scene = format!(
+        "title = \"ten hexagons\"\n{}",
+        scene.replace("title = \"ten hexagons\"\n", "")
+    );
+    let file = SceneFile::parse(&scene, None).unwrap();
+    let report = file
+        .run(&RunOptions {
+            out: Some(out.clone()),
+            progress: false,
+            announce: false,
+        })
+        .unwrap();
+    // No bonds: no crack pattern.
+    assert_eq!(
+        report.plots,
+        [out.join("energy.svg"), out.join("specimen.svg")]
+    );
+    assert!(!out.join("cracks.svg").exists());
+    let text = report.to_string();
+    assert!(
+        text.contains(&format!("wrote {}", out.join("specimen.svg").display())),
+        "{text}"
+    );
+    // The energy chart has the CSV's three rows (steps 0, 100, 200) in each of its five
+    // series.
+    let energy = std::fs::read_to_string(out.join("energy.svg")).unwrap();
+    assert!(energy.contains("ten hexagons: energy") && energy.contains("kinetic"));
+    let three = energy
+        .split("<polyline")
+        .skip(1)
+        .filter(|l| {
+            let points = l.split("points=\"").nth(1).unwrap().split('"').next().unwrap();
+            points.split_whitespace().count() == 3
+        })
+        .count();
+    assert_eq!(three, 5, "{energy}");
+    let specimen = std::fs::read_to_string(out.join("specimen.svg")).unwrap();
+    assert_eq!(specimen.matches("<polygon").count(), 10);
+    assert!(specimen.contains("displacement since the start (m)"));
+}
+
+#[test]
+fn a_bonded_scene_plots_its_crack_pattern() {
+    let out = scratch("plots-glued");
+    let text = std::fs::read_to_string(scene("glued_nuts.toml")).unwrap();
+    let text = text.replace("[output]\n", "[output]\nplots = [\"cracks\"]\n");
+    assert!(text.contains("plots = [\"cracks\"]"));
+    let report = SceneFile::parse(&text, None)
+        .unwrap()
+        .with_steps(20)
+        .run(&RunOptions {
+            out: Some(out.clone()),
+            progress: false,
+            announce: false,
+        })
+        .unwrap();
+    assert_eq!(report.plots, [out.join("cracks.svg")]);
+    assert!(!out.join("energy.svg").exists() && !out.join("specimen.svg").exists());
+    let cracks = std::fs::read_to_string(out.join("cracks.svg")).unwrap();
+    assert_eq!(cracks.matches("<polygon").count(), 22);
+    assert!(cracks.contains("0 broken bonds"), "{cracks}");
+}
+
+#[test]
+fn an_unknown_plot_is_an_error_naming_the_key() {
+    let scene = SMALL.replace("[output]\n", "[output]\nplots = [\"energy\", \"stress\"]\n");
+    let e = SceneFile::parse(&scene, None).unwrap_err().to_string();
+    assert!(e.contains("plots") && e.contains("stress"), "{e}");
+    let scene = SMALL.replace("[output]\n", "[output]\nplots = 3\n");
+    let e = SceneFile::parse(&scene, None).unwrap_err().to_string();
+    assert!(e.contains("plots") && e.contains("true, false or a list"), "{e}");
+}
