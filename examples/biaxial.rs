@@ -13,6 +13,8 @@
 //!   --seed N        lattice seed (default 2024)
 //!   --gear          the paper's integrator, Gear's predictor–corrector (`GearPc5Damped`),
 //!                   instead of velocity Verlet, at the same Δt
+//!   --vtk-every N   steps between frames of the VTK series for ParaView (default 5000;
+//!                   0: none)
 //!   --out DIR       output folder (default out/biaxial)
 //! ```
 //!
@@ -28,7 +30,11 @@
 //! and pictures of the specimen with its initially vertical centre line marked (Fig. 15):
 //! `specimen_initial.svg`, `specimen_peak.svg`, `specimen_final.svg`, and the part of each
 //! particle's displacement that the platens' homogeneous deformation does not explain,
-//! where the shear bands stand out: `nonaffine_final.svg`.
+//! where the shear bands stand out: `nonaffine_final.svg`. The VTK series for ParaView
+//! (`dem_io::VtkSeries`: particles with their velocity and displacement, the platens) goes
+//! to `vtk/series.pvd`, a frame every `--vtk-every` steps. The pictures are drawn with
+//! `dem-plot`, the CSV files written with the csv crate; at the end the example names the
+//! folder and every file it wrote.
 //!
 //! The RVE size study of Fig. 17 runs alongside: the vertical stress homogenized over
 //! RVE3, RVE5, RVE7, RVE13 and RVE39 (N particles across: a circle of diameter N lattice
@@ -56,13 +62,14 @@
 mod common;
 
 use common::cli::{self, Args};
-use common::svg;
 use dem_core::homog::{BaseRule, RveOptions, RveSet, SpecimenOutline};
 use dem_core::mesh::{Outline, RandomLattice};
 use dem_core::prelude::*;
 use dem_core::snapshot;
-use std::fmt::Write as _;
-use std::path::PathBuf;
+use dem_io::{Reference, VtkSeries};
+use dem_plot::{Colour, ColourMap, Field, Fill, LineChart, Series, SpecimenPlot};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 struct Options {
@@ -75,6 +82,8 @@ struct Options {
     /// Gear's predictor–corrector with the Euler velocity in the force pass instead of
     /// velocity Verlet.
     gear: bool,
+    /// Steps between VTK frames (0: no VTK output).
+    vtk_every: u64,
     out: PathBuf,
 }
 
@@ -87,6 +96,7 @@ fn options() -> Result<Options, String> {
         strain: 0.04,
         seed: 2024,
         gear: false,
+        vtk_every: 5000,
         out: PathBuf::from("out/biaxial"),
     };
     let mut args = Args::new();
@@ -99,12 +109,13 @@ fn options() -> Result<Options, String> {
             "--strain" => o.strain = args.positive(&flag)?,
             "--seed" => o.seed = args.parse(&flag)?,
             "--gear" => o.gear = true,
+            "--vtk-every" => o.vtk_every = args.parse(&flag)?,
             "--out" => o.out = PathBuf::from(args.value(&flag)?),
             other => {
                 return Err(cli::unknown(
                     other,
                     "usage: biaxial [--width W] [--height H] [--spacing S] [--speed V] [--strain E] \
-                     [--seed N] [--gear] [--out DIR]",
+                     [--seed N] [--gear] [--vtk-every N] [--out DIR]",
                 ));
             }
         }
@@ -123,17 +134,44 @@ const RIGHT: usize = 3;
 type Law = Composite<TillemansHerrmann, ViscousCoulomb>;
 type Sim<I> = Simulation<Law, NoCohesion, I>;
 
-/// One row of the load–displacement record.
-#[derive(Clone, Copy)]
+/// One row of the load–displacement record (and of `load_displacement.csv`).
+#[derive(Clone, Copy, Serialize)]
 struct Record {
+    #[serde(rename = "time_s")]
     time: f64,
+    #[serde(rename = "displacement_m")]
     displacement: f64,
     axial_strain: f64,
+    #[serde(rename = "axial_stress_over_q")]
     axial_stress: f64,
     lateral_strain: f64,
     volumetric_strain: f64,
+    #[serde(rename = "side_pressure_over_q")]
     side_pressure: f64,
+    #[serde(rename = "kinetic_J")]
     kinetic: f64,
+}
+
+/// The files written, to name at the end.
+#[derive(Default)]
+struct Written(Vec<PathBuf>);
+
+impl Written {
+    fn add(&mut self, path: PathBuf) -> &Path {
+        self.0.push(path);
+        self.0.last().expect("just pushed")
+    }
+}
+
+/// Writes `rows` to the CSV file `path` (the header from the rows' field names).
+fn write_csv<T: Serialize>(path: &Path, rows: impl IntoIterator<Item = T>) -> Result<(), DemError> {
+    let fail = |e: csv::Error| DemError::observer(format!("{}: {e}", path.display()));
+    let mut w = csv::Writer::from_path(path).map_err(fail)?;
+    for row in rows {
+        w.serialize(row).map_err(fail)?;
+    }
+    w.flush()?;
+    Ok(())
 }
 
 fn main() {
@@ -172,6 +210,7 @@ fn run(o: &Options) -> Result<(), DemError> {
 /// The test with `integrator`.
 fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
     std::fs::create_dir_all(&o.out)?;
+    let mut written = Written::default();
     let started = Instant::now();
     let size = DVec2::new(o.width, o.height);
     let outline = Outline::rectangle(DVec2::ZERO, size)?;
@@ -234,13 +273,26 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         &sim,
         size,
         &marked,
-        &o.out.join("specimen_initial.svg"),
+        written.add(o.out.join("specimen_initial.svg")),
         "initial",
     )?;
+    // The VTK series: displacements from the state as built, a frame at step 0.
+    let mut vtk = match o.vtk_every {
+        0 => None,
+        every => {
+            let mut series =
+                VtkSeries::new(o.out.join("vtk"), every)?.with_reference(Reference::of(&sim));
+            series.write(&sim)?;
+            Some(series)
+        }
+    };
 
     // 1. Consolidation under q on all sides.
     let consolidation = 40_000;
-    sim.run(consolidation, &mut ())?;
+    match &mut vtk {
+        Some(series) => sim.run(consolidation, series)?,
+        None => sim.run(consolidation, &mut ())?,
+    };
     println!(
         "consolidated after {:.0} ms: axial {:.4} q, lateral {:.4} q, kinetic {:.3e} J ({:.1} s)",
         sim.time() * 1e3,
@@ -269,9 +321,6 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
     let ramp_steps = 2000u64;
     let target_displacement = o.strain * h0;
     let mut records: Vec<Record> = Vec::new();
-    let mut csv = String::from(
-        "time_s,displacement_m,axial_strain,axial_stress_over_q,lateral_strain,volumetric_strain,side_pressure_over_q,kinetic_J\n",
-    );
     let mut step = 0u64;
     let mut next_report = 0.0;
     let mut peak = (0.0f64, 0usize);
@@ -282,6 +331,11 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         sim.set_wall_motion(TOP, WallMotion::Velocity(DVec2::new(0.0, -v)))?;
         sim.step()?;
         step += 1;
+        if let Some(series) = &mut vtk
+            && sim.step_count().is_multiple_of(o.vtk_every)
+        {
+            series.write(&sim)?;
+        }
         let u =
             (sim.wall_displacement(BOTTOM).y - y_bottom0) - (sim.wall_displacement(TOP).y - y_top0);
         if step.is_multiple_of(200) || u >= target_displacement {
@@ -300,18 +354,6 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
                 side_pressure: sim.wall_pressure(RIGHT, [BOTTOM, TOP], 1.0) / Q,
                 kinetic: sim.energy().kinetic,
             };
-            let _ = writeln!(
-                csv,
-                "{:.9},{:.9e},{:.9e},{:.9},{:.9e},{:.9e},{:.9},{:.6e}",
-                r.time,
-                r.displacement,
-                r.axial_strain,
-                r.axial_stress,
-                r.lateral_strain,
-                r.volumetric_strain,
-                r.side_pressure,
-                r.kinetic
-            );
             // The strain maps' stages: hardening (ε₁ = 1.5 %), just past the peak (2 % below
             // the peak so far), softening (20 % below it).
             let stage = match strain_maps {
@@ -325,7 +367,7 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
                 strain_map.draw(
                     &sim,
                     size,
-                    &o.out.join(format!("strain_xx_stage{strain_maps}.svg")),
+                    written.add(o.out.join(format!("strain_xx_stage{strain_maps}.svg"))),
                     r.axial_strain,
                 )?;
             }
@@ -338,7 +380,7 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
                     &sim,
                     size,
                     &marked,
-                    &o.out.join("specimen_peak.svg"),
+                    written.add(o.out.join("specimen_peak.svg")),
                     "just past the peak",
                 )?;
                 peak_drawn = true;
@@ -361,7 +403,7 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
             break;
         }
     }
-    std::fs::write(o.out.join("load_displacement.csv"), &csv)?;
+    write_csv(written.add(o.out.join("load_displacement.csv")), &records)?;
     let curve: Vec<(f64, f64)> = records
         .iter()
         .map(|r| (100.0 * r.axial_strain, r.axial_stress))
@@ -370,31 +412,26 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         .iter()
         .map(|r| (100.0 * r.axial_strain, r.side_pressure))
         .collect();
-    std::fs::write(
-        o.out.join("load_displacement.svg"),
-        svg::line_plot(
+    dem_plot::write_line_chart(
+        written.add(o.out.join("load_displacement.svg")),
+        &LineChart::new(
             "Biaxial compression: axial stress σ₁ normalised by the side pressure q",
             "axial strain ε₁ (%)",
             "σ₁ / q",
-            &[
-                svg::Series {
-                    name: "σ₁/q (platens)",
-                    points: &curve,
-                    color: "#c0392b",
-                },
-                svg::Series {
-                    name: "side pressure / q",
-                    points: &side,
-                    color: "#2471a3",
-                },
-            ],
-        ),
+        )
+        .series(Series::new("σ₁/q (platens)", curve).colour(Colour::rgb(0xc0, 0x39, 0x2b)))
+        .series(Series::new("side pressure / q", side).colour(Colour::rgb(0x24, 0x71, 0xa3))),
     )?;
+    if let Some(series) = &mut vtk
+        && !sim.step_count().is_multiple_of(o.vtk_every)
+    {
+        series.write(&sim)?; // the last frame, at the end of the compression
+    }
     draw(
         &sim,
         size,
         &marked,
-        &o.out.join("specimen_final.svg"),
+        written.add(o.out.join("specimen_final.svg")),
         "final",
     )?;
     draw_nonaffine(
@@ -404,13 +441,13 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         DVec2::new(x_left0, y_bottom0),
         h0,
         w0,
-        &o.out.join("nonaffine_final.svg"),
+        written.add(o.out.join("nonaffine_final.svg")),
     )?;
-    study.write(&records, &profiles, &o.out)?;
+    study.write(&records, &profiles, &o.out, &mut written)?;
     strain_map.draw(
         &sim,
         size,
-        &o.out.join("strain_xx_final.svg"),
+        written.add(o.out.join("strain_xx_final.svg")),
         records.last().map_or(0.0, |r| r.axial_strain),
     )?;
     let p = records[peak.1];
@@ -422,11 +459,22 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         100.0 * records.last().map_or(0.0, |r| r.axial_strain)
     );
     println!(
-        "{} steps in {:.0} s; output in {}",
+        "{} steps in {:.0} s; output in {}:",
         sim.step_count(),
         started.elapsed().as_secs_f64(),
         o.out.display()
     );
+    for path in &written.0 {
+        println!("  {}", path.strip_prefix(&o.out).unwrap_or(path).display());
+    }
+    if let Some(series) = &vtk {
+        let pvd = series.pvd_path();
+        println!(
+            "  {} ({} frames; open it in ParaView)",
+            pvd.strip_prefix(&o.out).unwrap_or(&pvd).display(),
+            series.frame_count()
+        );
+    }
     Ok(())
 }
 
@@ -435,40 +483,38 @@ fn draw<I: Integrator>(
     sim: &Sim<I>,
     size: DVec2,
     marked: &[bool],
-    path: &std::path::Path,
+    path: &Path,
     stage: &str,
-) -> std::io::Result<()> {
-    let colours: Vec<&str> = marked
+) -> Result<(), DemError> {
+    let colours: Vec<Colour> = marked
         .iter()
-        .map(|&m| if m { "#1b2631" } else { "#d6dbdf" })
-        .collect();
-    let title = format!("{stage} (t = {:.0} ms)", sim.time() * 1e3);
-    std::fs::write(path, coloured_particles(sim, size, &colours, &title))
-}
-
-/// The particles in their current places, particle `i` filled with `colours[i]`, in a
-/// view of the specimen box of `size` (wider pictures for wide specimens).
-fn coloured_particles<I: Integrator>(
-    sim: &Sim<I>,
-    size: DVec2,
-    colours: &[impl AsRef<str>],
-    title: &str,
-) -> String {
-    let polys: Vec<(Vec<DVec2>, &str)> = (0..sim.particle_count())
-        .map(|i| {
-            (
-                sim.shape(i).world_vertices(&sim.pose(i)).collect(),
-                colours[i].as_ref(),
-            )
+        .map(|&m| {
+            if m {
+                Colour::rgb(0x1b, 0x26, 0x31)
+            } else {
+                Colour::rgb(0xd6, 0xdb, 0xdf)
+            }
         })
         .collect();
-    svg::particles(
-        &polys,
-        DVec2::new(-0.01, -0.01),
-        size + DVec2::splat(0.01),
-        if size.x > size.y { 720.0 } else { 420.0 },
-        title,
-    )
+    let title = format!("{stage} (t = {:.0} ms)", sim.time() * 1e3);
+    write_particles(sim, size, Fill::Colours(colours), &title, path)
+}
+
+/// The particles in their current places, filled by `fill`, outlined, in a view of the
+/// specimen box of `size` (wider pictures for wide specimens).
+fn write_particles<I: Integrator>(
+    sim: &Sim<I>,
+    size: DVec2,
+    fill: Fill,
+    title: &str,
+    path: &Path,
+) -> Result<(), DemError> {
+    let plot = SpecimenPlot::new(title, dem_plot::polygons(sim))
+        .fill(fill)
+        .outlines(Colour::rgb(0x33, 0x33, 0x33))
+        .view(DVec2::new(-0.01, -0.01), size + DVec2::splat(0.01))
+        .width(if size.x > size.y { 720 } else { 560 });
+    Ok(dem_plot::write_specimen(path, &plot)?)
 }
 
 /// The 98th percentile of `values` (0 when empty): a colour scale that a few outliers do
@@ -491,8 +537,8 @@ fn draw_nonaffine<I: Integrator>(
     corner0: DVec2,
     h0: f64,
     w0: f64,
-    path: &std::path::Path,
-) -> std::io::Result<()> {
+    path: &Path,
+) -> Result<(), DemError> {
     let (h, w) = (
         sim.wall_separation(BOTTOM, TOP),
         sim.wall_separation(LEFT, RIGHT),
@@ -512,18 +558,14 @@ fn draw_nonaffine<I: Integrator>(
         .map(|i| (sim.position(i) - affine(start[i])).length())
         .collect();
     let top = percentile_98(dev.clone()).max(1e-12);
-    let colour = |d: f64| {
-        let t = (d / top).clamp(0.0, 1.0);
-        let (r, g, b) = (
-            255.0 * t,
-            255.0 * (1.0 - (2.0 * t - 1.0).abs()) * 0.8,
-            255.0 * (1.0 - t),
-        );
-        format!("#{:02x}{:02x}{:02x}", r as u8, g as u8, b as u8)
-    };
-    let colours: Vec<String> = dev.iter().map(|d| colour(*d)).collect();
-    let title = format!("non-affine displacement (red ≥ {:.1} mm)", top * 1e3);
-    std::fs::write(path, coloured_particles(sim, size, &colours, &title))
+    let field = Field::new(
+        dev.iter().map(|d| d * 1e3).collect(),
+        "non-affine displacement (mm)",
+    )
+    .map(ColourMap::Viridis)
+    .range_fixed(0.0, top * 1e3);
+    let title = format!("non-affine displacement (yellow ≥ {:.1} mm)", top * 1e3);
+    write_particles(sim, size, Fill::Field(field), &title, path)
 }
 
 /// The RVE sizes of Fig. 17, in particles across.
@@ -660,60 +702,82 @@ impl RveStudy {
         &self,
         records: &[Record],
         profiles: &[Vec<RveRow>],
-        out: &std::path::Path,
-    ) -> std::io::Result<()> {
-        let mut csv = String::from(
-            "stage,axial_strain,axial_stress_over_q,rve,x_m,y_m,sigma_yy_eq21_over_mean,\
-             sigma_yy_love_weber_over_mean,members,cut,shear_strain\n",
-        );
+        out: &Path,
+        written: &mut Written,
+    ) -> Result<(), DemError> {
+        /// A row of `rve_study.csv`.
+        #[derive(Serialize)]
+        struct StageRow {
+            stage: String,
+            axial_strain: f64,
+            axial_stress_over_q: f64,
+            rve: f64,
+            x_m: f64,
+            y_m: f64,
+            sigma_yy_eq21_over_mean: f64,
+            sigma_yy_love_weber_over_mean: f64,
+            members: usize,
+            cut: u8,
+            shear_strain: f64,
+        }
+        /// A row of `rve_study_history.csv`.
+        #[derive(Serialize)]
+        struct HistoryRow {
+            axial_strain: f64,
+            axial_stress_over_q: f64,
+            rve: f64,
+            y_m: f64,
+            sigma_yy_eq21_over_mean: f64,
+            sigma_yy_love_weber_over_mean: f64,
+            shear_strain: f64,
+        }
         let stages = Self::stages(records);
+        let mut rows = Vec::new();
         for (k, &i) in stages.iter().enumerate() {
-            let (r, rows) = (&records[i], &profiles[i]);
+            let r = &records[i];
             let stage = if k < 3 {
                 (k + 1).to_string()
             } else {
                 "end".into()
             };
-            for row in rows {
-                let _ = writeln!(
-                    csv,
-                    "{stage},{:.6},{:.6},{},{:.6},{:.6},{:.6},{:.6},{},{},{:.6e}",
-                    r.axial_strain,
-                    r.axial_stress,
-                    row.size,
-                    row.position.x,
-                    row.position.y,
-                    row.eq21,
-                    row.love_weber,
-                    row.members,
-                    u8::from(row.cut),
-                    row.shear
-                );
-            }
+            rows.extend(profiles[i].iter().map(|row| StageRow {
+                stage: stage.clone(),
+                axial_strain: r.axial_strain,
+                axial_stress_over_q: r.axial_stress,
+                rve: row.size,
+                x_m: row.position.x,
+                y_m: row.position.y,
+                sigma_yy_eq21_over_mean: row.eq21,
+                sigma_yy_love_weber_over_mean: row.love_weber,
+                members: row.members,
+                cut: u8::from(row.cut),
+                shear_strain: row.shear,
+            }));
         }
-        std::fs::write(out.join("rve_study.csv"), csv)?;
+        write_csv(written.add(out.join("rve_study.csv")), rows)?;
         // RVE3 and RVE5 at every output from stage 1 to stage 3: how a dip develops.
-        let mut history = String::from(
-            "axial_strain,axial_stress_over_q,rve,y_m,sigma_yy_eq21_over_mean,\
-             sigma_yy_love_weber_over_mean,shear_strain\n",
-        );
-        for i in stages[0]..=stages[2] {
-            for row in profiles[i].iter().filter(|row| row.size <= 5.0) {
-                let _ = writeln!(
-                    history,
-                    "{:.6},{:.6},{},{:.6},{:.6},{:.6},{:.6e}",
-                    records[i].axial_strain,
-                    records[i].axial_stress,
-                    row.size,
-                    row.position.y,
-                    row.eq21,
-                    row.love_weber,
-                    row.shear
-                );
-            }
-        }
-        std::fs::write(out.join("rve_study_history.csv"), history)?;
-        let colours = ["#c0392b", "#e67e22", "#27ae60", "#2471a3", "#7d3c98"];
+        let history = (stages[0]..=stages[2]).flat_map(|i| {
+            profiles[i]
+                .iter()
+                .filter(|row| row.size <= 5.0)
+                .map(move |row| HistoryRow {
+                    axial_strain: records[i].axial_strain,
+                    axial_stress_over_q: records[i].axial_stress,
+                    rve: row.size,
+                    y_m: row.position.y,
+                    sigma_yy_eq21_over_mean: row.eq21,
+                    sigma_yy_love_weber_over_mean: row.love_weber,
+                    shear_strain: row.shear,
+                })
+        });
+        write_csv(written.add(out.join("rve_study_history.csv")), history)?;
+        let colours = [
+            Colour::rgb(0xc0, 0x39, 0x2b),
+            Colour::rgb(0xe6, 0x7e, 0x22),
+            Colour::rgb(0x27, 0xae, 0x60),
+            Colour::rgb(0x24, 0x71, 0xa3),
+            Colour::rgb(0x7d, 0x3c, 0x98),
+        ];
         let names: Vec<String> = RVE_SIZES.iter().map(|n| format!("RVE{n}")).collect();
         // File name, title, value.
         type Average = (&'static str, &'static str, fn(&RveRow) -> f64);
@@ -738,16 +802,12 @@ impl RveStudy {
                         pts
                     })
                     .collect();
-                let series: Vec<svg::Series<'_>> = curves
-                    .iter()
+                let series: Vec<Series> = curves
+                    .into_iter()
                     .zip(&names)
                     .zip(colours)
                     .filter(|((c, _), _)| !c.is_empty())
-                    .map(|((c, name), colour)| svg::Series {
-                        name,
-                        points: c,
-                        color: colour,
-                    })
+                    .map(|((c, name), colour)| Series::new(name.clone(), c).colour(colour))
                     .collect();
                 let title = format!(
                     "stage {} (ε₁ = {:.2} %, σ₁/q = {:.3}): σ_yy by {average} along the centre line",
@@ -755,9 +815,11 @@ impl RveStudy {
                     100.0 * r.axial_strain,
                     r.axial_stress
                 );
-                std::fs::write(
-                    out.join(format!("{file}{}.svg", k + 1)),
-                    svg::line_plot(&title, "height y (cm)", "σ_yy / σ̄ (platens)", &series),
+                let mut chart = LineChart::new(title, "height y (cm)", "σ_yy / σ̄ (platens)");
+                chart.series = series;
+                dem_plot::write_line_chart(
+                    written.add(out.join(format!("{file}{}.svg", k + 1))),
+                    &chart,
                 )?;
             }
         }
@@ -800,7 +862,7 @@ impl StrainMap {
         &self,
         sim: &Sim<I>,
         size: DVec2,
-        path: &std::path::Path,
+        path: &Path,
         axial_strain: f64,
     ) -> Result<(), DemError> {
         let now = snapshot(sim, Some(&self.start));
@@ -812,28 +874,17 @@ impl StrainMap {
         }
         let magnitudes = strain.iter().filter(|e| e.is_finite()).map(|e| e.abs());
         let top = percentile_98(magnitudes.collect()).max(1e-12);
-        let colours: Vec<String> = strain
-            .iter()
-            .map(|&e| {
-                if !e.is_finite() {
-                    return "#d5d8dc".to_owned();
-                }
-                let t = (e / top).clamp(-1.0, 1.0);
-                let fade = |c: f64| (255.0 * (1.0 - c.abs())) as u8;
-                if t >= 0.0 {
-                    format!("#ff{:02x}{:02x}", fade(t), fade(t))
-                } else {
-                    format!("#{:02x}{:02x}ff", fade(t), fade(t))
-                }
-            })
-            .collect();
+        // Blue: shortening, white: none, red: extension, the scale the 98th percentile of
+        // |ε₁₁|; particles that are not base particles (too near the boundary) have no value.
+        let field = Field::new(strain.iter().map(|e| 100.0 * e).collect(), "⟨ε₁₁⟩ (%)")
+            .map(ColourMap::CoolWarm)
+            .range_fixed(-100.0 * top, 100.0 * top);
         let title = format!(
             "⟨ε₁₁⟩ over RVE5 at ε₁ = {:.2} % (red: +{:.2} %, blue: −{:.2} %)",
             100.0 * axial_strain,
             100.0 * top,
             100.0 * top
         );
-        std::fs::write(path, coloured_particles(sim, size, &colours, &title))?;
-        Ok(())
+        write_particles(sim, size, Fill::Field(field), &title, path)
     }
 }

@@ -51,7 +51,6 @@
 mod common;
 
 use common::cli::{self, Args};
-use common::svg;
 use dem_core::bonds_from_adjacency_with;
 use dem_core::cohesion::{BondStatus, InterfaceParameters, InterfaceSpec, SofteningInterface};
 use dem_core::integrate::GearPc5Damped;
@@ -59,6 +58,7 @@ use dem_core::mesh::{
     AggregatePlacement, Grading, Outline, Phase, PhaseMap, RandomLattice, SharedEdge,
 };
 use dem_core::prelude::*;
+use dem_plot::{Colour, LineChart, Segment, Series, SpecimenPlot};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;
@@ -221,29 +221,20 @@ fn run(o: &Options) -> Result<(), DemError> {
         .map(|c| c.iter().map(|p| (p.0 * 1e3, p.1 * 1e-6)).collect())
         .collect();
     let names: Vec<String> = (1..=o.samples).map(|k| format!("sample {k}")).collect();
-    let mut series: Vec<svg::Series<'_>> = thin
-        .iter()
-        .zip(&names)
-        .map(|(points, name)| svg::Series {
-            name,
-            points,
-            color: "#aab7b8",
-        })
+    let mut chart = LineChart::new(
+        "Concrete microstructure under uniaxial compression",
+        "nominal strain (‰)",
+        "nominal stress (MPa)",
+    );
+    chart.series = thin
+        .into_iter()
+        .zip(names)
+        .map(|(points, name)| Series::new(name, points).colour(Colour::rgb(0xaa, 0xb7, 0xb8)))
         .collect();
-    series.push(svg::Series {
-        name: "mean",
-        points: &mean,
-        color: "#c0392b",
-    });
-    std::fs::write(
-        o.out.join("stress_strain.svg"),
-        svg::line_plot(
-            "Concrete microstructure under uniaxial compression",
-            "nominal strain (‰)",
-            "nominal stress (MPa)",
-            &series,
-        ),
-    )?;
+    chart
+        .series
+        .push(Series::new("mean", mean.clone()).colour(Colour::rgb(0xc0, 0x39, 0x2b)));
+    dem_plot::write_line_chart(o.out.join("stress_strain.svg"), &chart)?;
     let peaks: Vec<f64> = curves
         .iter()
         .map(|c| c.iter().map(|p| p.1).fold(0.0, f64::max) * 1e-6)
@@ -471,40 +462,40 @@ impl Drawing<'_> {
         broken: &[[u32; 2]],
         path: &Path,
         stage: &str,
-    ) -> std::io::Result<()> {
-        let poses: Vec<Pose> = (0..sim.particle_count()).map(|i| sim.pose(i)).collect();
-        let polys: Vec<(Vec<DVec2>, &str)> = poses
+    ) -> Result<(), DemError> {
+        let fills: Vec<Colour> = self
+            .aggregate
             .iter()
-            .enumerate()
-            .map(|(i, pose)| {
-                let fill = if self.aggregate[i] {
-                    "#7f8c8d"
+            .map(|&a| {
+                if a {
+                    Colour::rgb(0x7f, 0x8c, 0x8d)
                 } else {
-                    "#eaeded"
-                };
-                (sim.shape(i).world_vertices(pose).collect(), fill)
+                    Colour::rgb(0xea, 0xed, 0xed)
+                }
             })
             .collect();
-        let segments: Vec<([DVec2; 2], &str, f64)> =
-            common::broken_edges(self.edges, &self.centroids, &poses, broken.iter().copied())
+        // The specimen is built unrotated: its reference poses are its centroids.
+        let reference: Vec<Pose> = self
+            .centroids
+            .iter()
+            .map(|&c| Pose::from_position(c))
+            .collect();
+        let segments: Vec<Segment> =
+            dem_plot::shared_edge_segments(self.edges, &reference, &dem_plot::poses(sim), broken)
                 .into_iter()
-                .map(|ends| (ends, "#000000", 1.4))
+                .map(|ends| Segment::new(ends, Colour::BLACK, 1))
                 .collect();
         let title = format!(
             "{stage}: ε = {:.2} ‰, {} interfaces eliminated",
             -sim.wall_displacement(UPPER).y / SIZE * 1e3,
             broken.len()
         );
-        std::fs::write(
-            path,
-            svg::particles_and_segments(
-                &polys,
-                &segments,
-                DVec2::splat(-0.003),
-                DVec2::splat(SIZE + 0.003),
-                460.0,
-                &title,
-            ),
-        )
+        let plot = SpecimenPlot::new(title, dem_plot::polygons(sim))
+            .fill(dem_plot::Fill::Colours(fills))
+            .outlines(Colour::rgb(0x99, 0x99, 0x99))
+            .segments(segments)
+            .view(DVec2::splat(-0.003), DVec2::splat(SIZE + 0.003))
+            .width(520);
+        Ok(dem_plot::write_specimen(path, &plot)?)
     }
 }

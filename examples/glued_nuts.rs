@@ -59,12 +59,12 @@
 mod common;
 
 use common::cli::{self, Args, group};
-use common::svg;
 use dem_core::bonds_from_adjacency;
 use dem_core::cohesion::{DamageBeam, DamageBeamParameters};
 use dem_core::integrate::GearPc5Damped;
 use dem_core::mesh::glued_nut_specimen;
 use dem_core::prelude::*;
+use dem_plot::{Colour, LineChart, Segment, Series, SpecimenPlot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -216,7 +216,7 @@ fn simulate_with<I: Integrator>(
     let frame = Frame {
         max: specimen.outline().aabb().max,
     };
-    let draw = |sim: &Sim<I>, name: &str, stage: &str| -> std::io::Result<()> {
+    let draw = |sim: &Sim<I>, name: &str, stage: &str| -> Result<(), DemError> {
         match out {
             Some(dir) => frame.draw(sim, &dir.join(name), stage),
             None => Ok(()),
@@ -339,25 +339,15 @@ fn simulate_with<I: Integrator>(
         .iter()
         .map(|r| (r.displacement * 1e3, r.floor))
         .collect();
-    std::fs::write(
+    dem_plot::write_line_chart(
         out.join("load_displacement.svg"),
-        svg::line_plot(
+        &LineChart::new(
             "Glued nuts: load on the upper row against its displacement",
             "displacement of the upper row (mm)",
             "load (N)",
-            &[
-                svg::Series {
-                    name: "upper row",
-                    points: &curve,
-                    color: "#c0392b",
-                },
-                svg::Series {
-                    name: "lower row",
-                    points: &floor,
-                    color: "#2471a3",
-                },
-            ],
-        ),
+        )
+        .series(Series::new("upper row", curve).colour(COLOURS[1]))
+        .series(Series::new("lower row", floor).colour(COLOURS[0])),
     )?;
     println!(
         "peak load {:.5} N at u = {:.3} mm ({} beams damaged, {} broken); at the end {} intact, {} broken",
@@ -378,7 +368,12 @@ fn simulate_with<I: Integrator>(
 }
 
 /// Colours of the curves of one sweep.
-const COLOURS: [&str; 4] = ["#2471a3", "#c0392b", "#229954", "#7d3c98"];
+const COLOURS: [Colour; 4] = [
+    Colour::rgb(0x24, 0x71, 0xa3),
+    Colour::rgb(0xc0, 0x39, 0x2b),
+    Colour::rgb(0x22, 0x99, 0x54),
+    Colour::rgb(0x7d, 0x3c, 0x98),
+];
 
 /// One sweep of the study: the file name, the symbol, the (ε₀, ε_m) pairs.
 type Sweep = (&'static str, &'static str, Vec<(f64, f64)>);
@@ -450,27 +445,20 @@ fn study(o: &Options) -> Result<(), DemError> {
                     .collect(),
             ));
         }
-        let series: Vec<svg::Series<'_>> = curves
-            .iter()
-            .zip(COLOURS)
-            .map(|((label, points), color)| svg::Series {
-                name: label,
-                points,
-                color,
-            })
-            .collect();
-        std::fs::write(
-            o.out.join(format!("study_{name}.svg")),
-            svg::line_plot(
-                &format!(
-                    "Glued nuts: load against displacement for {} values of {symbol}",
-                    curves.len()
-                ),
-                "displacement of the upper row (mm)",
-                "load (N)",
-                &series,
+        let mut chart = LineChart::new(
+            format!(
+                "Glued nuts: load against displacement for {} values of {symbol}",
+                curves.len()
             ),
-        )?;
+            "displacement of the upper row (mm)",
+            "load (N)",
+        );
+        chart.series = curves
+            .into_iter()
+            .zip(COLOURS)
+            .map(|((label, points), colour)| Series::new(label, points).colour(colour))
+            .collect();
+        dem_plot::write_line_chart(o.out.join(format!("study_{name}.svg")), &chart)?;
     }
     std::fs::write(o.out.join("study.csv"), csv)?;
     println!("output in {}", o.out.display());
@@ -494,36 +482,19 @@ struct Frame {
 impl Frame {
     /// The nuts in their current places (light grey), every intact beam between the
     /// centres it joins, green when undamaged, through orange to red as d → 1.
-    fn draw<I: Integrator>(&self, sim: &Sim<I>, path: &Path, stage: &str) -> std::io::Result<()> {
-        let polys: Vec<(Vec<DVec2>, &str)> = (0..sim.particle_count())
-            .map(|i| {
-                (
-                    sim.shape(i).world_vertices(&sim.pose(i)).collect(),
-                    "#e5e8e8",
-                )
-            })
-            .collect();
-        let colours: Vec<String> = sim
+    fn draw<I: Integrator>(&self, sim: &Sim<I>, path: &Path, stage: &str) -> Result<(), DemError> {
+        let segments: Vec<Segment> = sim
             .bond_states()
-            .map(|(_, beam)| {
+            .map(|([i, j], beam)| {
                 let d = beam.damage().clamp(0.0, 1.0);
                 let (r, g) = if d < 0.5 {
                     (2.0 * d, 1.0)
                 } else {
                     (1.0, 2.0 * (1.0 - d))
                 };
-                format!("#{:02x}{:02x}20", (200.0 * r) as u8, (170.0 * g) as u8)
-            })
-            .collect();
-        let segments: Vec<([DVec2; 2], &str, f64)> = sim
-            .bond_states()
-            .zip(&colours)
-            .map(|(([i, j], _), c)| {
-                (
-                    [sim.position(i as usize), sim.position(j as usize)],
-                    c.as_str(),
-                    3.0,
-                )
+                let colour = Colour::rgb((200.0 * r) as u8, (170.0 * g) as u8, 0x20);
+                let ends = [sim.position(i as usize), sim.position(j as usize)];
+                Segment::new(ends, colour, 3)
             })
             .collect();
         let title = format!(
@@ -532,16 +503,12 @@ impl Frame {
             sim.bond_count(),
             sim.broken_bond_count()
         );
-        std::fs::write(
-            path,
-            svg::particles_and_segments(
-                &polys,
-                &segments,
-                DVec2::splat(-0.005),
-                self.max + DVec2::splat(0.005),
-                420.0,
-                &title,
-            ),
-        )
+        let plot = SpecimenPlot::new(title, dem_plot::polygons(sim))
+            .fill(dem_plot::Fill::Uniform(Colour::rgb(0xe5, 0xe8, 0xe8)))
+            .outlines(Colour::rgb(0x33, 0x33, 0x33))
+            .segments(segments)
+            .view(DVec2::splat(-0.005), self.max + DVec2::splat(0.005))
+            .width(480);
+        Ok(dem_plot::write_specimen(path, &plot)?)
     }
 }

@@ -57,12 +57,12 @@
 mod common;
 
 use common::cli::{self, Args};
-use common::svg;
 use dem_core::geom::planar::{HalfPlane, clip_convex, clip_half_plane, convex_hull, signed_area};
 use dem_core::homog::{RveOptions, RveSet, SpecimenOutline};
 use dem_core::mesh::{Outline, Porosity, RandomLattice, porous};
 use dem_core::prelude::*;
 use dem_core::snapshot;
+use dem_plot::{Colour, LineChart, Series, SpecimenPlot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -637,25 +637,16 @@ fn compress(o: &Options, particles: Vec<Particle>, started: &Instant) -> Result<
         .collect();
 
     let dense_name = format!("dense test ({source})");
-    std::fs::write(
+    let (red, blue) = (Colour::rgb(0xc0, 0x39, 0x2b), Colour::rgb(0x24, 0x71, 0xa3));
+    dem_plot::write_line_chart(
         o.out.join("load_displacement.svg"),
-        svg::line_plot(
+        &LineChart::new(
             "Porous and dense biaxial tests: axial stress σ₁ over the side pressure q",
             "axial strain ε₁ (%)",
             "σ₁ / q",
-            &[
-                svg::Series {
-                    name: "porous",
-                    points: &curve,
-                    color: "#c0392b",
-                },
-                svg::Series {
-                    name: &dense_name,
-                    points: &dense,
-                    color: "#2471a3",
-                },
-            ],
-        ),
+        )
+        .series(Series::new("porous", curve.clone()).colour(red))
+        .series(Series::new(dense_name, dense.clone()).colour(blue)),
     )?;
     let volume: Vec<(f64, f64)> = records
         .iter()
@@ -669,25 +660,15 @@ fn compress(o: &Options, particles: Vec<Particle>, started: &Instant) -> Result<
         (3.0, 0.88),
         (4.0, 1.56),
     ];
-    std::fs::write(
+    dem_plot::write_line_chart(
         o.out.join("volume.svg"),
-        svg::line_plot(
+        &LineChart::new(
             "Volumetric strain of the box between the platens (negative: compaction)",
             "axial strain ε₁ (%)",
             "ε_v (%)",
-            &[
-                svg::Series {
-                    name: "porous",
-                    points: &volume,
-                    color: "#c0392b",
-                },
-                svg::Series {
-                    name: "dense test (docs/biaxial.md)",
-                    points: &dense_volume,
-                    color: "#2471a3",
-                },
-            ],
-        ),
+        )
+        .series(Series::new("porous", volume).colour(red))
+        .series(Series::new("dense test (docs/biaxial.md)", dense_volume.to_vec()).colour(blue)),
     )?;
     let peak = records.iter().copied().fold(last, |p, r| {
         if r.axial_stress > p.axial_stress {
@@ -1098,13 +1079,16 @@ fn draw_particles(
     title: &str,
     path: &Path,
 ) -> Result<(), DemError> {
-    let polys: Vec<(Vec<DVec2>, &str)> = particles
+    let polygons: Vec<Vec<DVec2>> = particles.iter().map(world).collect();
+    let fills: Vec<Colour> = colours
         .iter()
-        .zip(colours)
-        .map(|(p, c)| (world(p), c.as_ref()))
+        .map(|c| Colour::from_hex(c.as_ref()).unwrap_or(Colour::GREY))
         .collect();
     let extent = max - min;
-    let width = if extent.x > extent.y { 720.0 } else { 420.0 };
-    std::fs::write(path, svg::particles(&polys, min, max, width, title))?;
-    Ok(())
+    let plot = SpecimenPlot::new(title, polygons)
+        .fill(dem_plot::Fill::Colours(fills))
+        .outlines(Colour::rgb(0x33, 0x33, 0x33))
+        .view(min, max)
+        .width(if extent.x > extent.y { 720 } else { 480 });
+    Ok(dem_plot::write_specimen(path, &plot)?)
 }

@@ -46,11 +46,11 @@ mod common;
 
 use common::cli::{self, Args};
 use common::pile::{self, DENSITY, RADIUS};
-use common::svg::{self, Series};
 use dem_core::contact::ContactPair;
 use dem_core::integrate::GearPc5Damped;
 use dem_core::prelude::*;
 use dem_core::{SimulationBuilder, StepEstimate};
+use dem_plot::{Colour, LineChart, Series};
 
 use std::time::Instant;
 
@@ -603,24 +603,18 @@ fn run(o: &Options) -> Result<(), DemError> {
                 curves.push((format!("{name}, {scene}"), points, colors[k][shade]));
             }
         }
-        let series: Vec<Series<'_>> = curves
-            .iter()
-            .map(|(name, points, color)| Series {
-                name,
-                points,
-                color,
-            })
-            .collect();
-        let doc = svg::line_plot(
+        let mut chart = LineChart::new(
             "Largest stable Δt / estimate",
             "1–3: eq. 7, γn = 0, 1e4, 1e5 1/s; 4–6: eq. 5, the same",
             "Δt / estimate",
-            &series,
         );
-        if let Some(dir) = std::path::Path::new(path).parent() {
-            std::fs::create_dir_all(dir)?;
-        }
-        std::fs::write(path, doc)?;
+        chart.series = curves
+            .into_iter()
+            .map(|(name, points, color)| {
+                Series::new(name, points).colour(Colour::from_hex(color).unwrap_or(Colour::BLACK))
+            })
+            .collect();
+        dem_plot::write_line_chart(path, &chart)?;
         println!("chart written to {path}");
     }
     Ok(())

@@ -36,11 +36,11 @@
 mod common;
 
 use common::cli::{self, Args, group};
-use common::svg;
 use dem_core::contact::{ContactInput, ContactPair, ContactResponse, InvalidValue};
 use dem_core::integrate::GearPc5Damped;
 use dem_core::mesh::steel_nut_specimen;
 use dem_core::prelude::*;
+use dem_plot::{Colour, ColourMap, Field, Fill, LineChart, Series, SpecimenPlot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -246,18 +246,14 @@ fn simulate<I: Integrator>(o: &Options, integrator: I) -> Result<(), DemError> {
         view.draw(&sim, &o.out.join("velocity_end.svg"))?;
     }
     std::fs::write(o.out.join("load_displacement.csv"), &csv)?;
-    std::fs::write(
+    dem_plot::write_line_chart(
         o.out.join("load_displacement.svg"),
-        svg::line_plot(
+        &LineChart::new(
             "Steel nuts: force on the moving platen against its displacement",
             "platen displacement (mm)",
             "force (N)",
-            &[svg::Series {
-                name: "moving platen",
-                points: &curve,
-                color: "#c0392b",
-            }],
-        ),
+        )
+        .series(Series::new("moving platen", curve).colour(Colour::rgb(0xc0, 0x39, 0x2b))),
     )?;
     println!(
         "{} steps in {:.0} s; output in {}",
@@ -278,52 +274,33 @@ struct View {
 impl View {
     /// The nuts shaded by their downward velocity: black at the platen's speed, white at
     /// rest (clamped to that range), with the platens as lines.
-    fn draw<I: Integrator>(&self, sim: &Sim<I>, path: &Path) -> std::io::Result<()> {
-        let shades: Vec<String> = (0..sim.particle_count())
-            .map(|i| {
-                let s = (-sim.velocity(i).y / self.speed).clamp(0.0, 1.0);
-                let g = (255.0 * (1.0 - s)) as u8;
-                format!("#{g:02x}{g:02x}{g:02x}")
-            })
+    fn draw<I: Integrator>(&self, sim: &Sim<I>, path: &Path) -> Result<(), DemError> {
+        let down: Vec<f64> = (0..sim.particle_count())
+            .map(|i| -sim.velocity(i).y)
             .collect();
-        let polys: Vec<(Vec<DVec2>, &str)> = (0..sim.particle_count())
-            .map(|i| {
-                (
-                    sim.shape(i).world_vertices(&sim.pose(i)).collect(),
-                    shades[i].as_str(),
-                )
-            })
-            .collect();
+        let field = Field::new(down, "downward velocity (m/s)")
+            .map(ColourMap::Greys)
+            .range_fixed(0.0, self.speed);
         let upper = self.max.y + sim.wall_displacement(UPPER).y;
+        let platen = Colour::rgb(0x1b, 0x4f, 0x72);
         let platens = [
-            (
-                [DVec2::new(-0.02, 0.0), DVec2::new(self.max.x + 0.02, 0.0)],
-                "#1b4f72",
-                3.0,
-            ),
-            (
-                [
-                    DVec2::new(-0.02, upper),
-                    DVec2::new(self.max.x + 0.02, upper),
-                ],
-                "#1b4f72",
-                3.0,
-            ),
-        ];
+            [DVec2::new(-0.02, 0.0), DVec2::new(self.max.x + 0.02, 0.0)],
+            [
+                DVec2::new(-0.02, upper),
+                DVec2::new(self.max.x + 0.02, upper),
+            ],
+        ]
+        .map(|ends| dem_plot::Segment::new(ends, platen, 3));
         let title = format!(
             "t = {:.1} s: vertical velocity (black = platen speed)",
             sim.time()
         );
-        std::fs::write(
-            path,
-            svg::particles_and_segments(
-                &polys,
-                &platens,
-                DVec2::new(-0.03, -0.01),
-                self.max + DVec2::new(0.03, 0.01),
-                420.0,
-                &title,
-            ),
-        )
+        let plot = SpecimenPlot::new(title, dem_plot::polygons(sim))
+            .fill(Fill::Field(field))
+            .outlines(Colour::rgb(0x33, 0x33, 0x33))
+            .segments(platens)
+            .view(DVec2::new(-0.03, -0.01), self.max + DVec2::new(0.03, 0.01))
+            .width(560);
+        Ok(dem_plot::write_specimen(path, &plot)?)
     }
 }

@@ -1,174 +1,49 @@
-//! Speed-against-accuracy charts: a log–log scatter plot with one polyline per series, and
-//! the formatting shared by the `chart_*` examples' Markdown tables.
+//! Speed-against-accuracy charts: log–log charts of error against cost (drawn by
+//! `dem-plot`), and the formatting shared by the `chart_*` examples' Markdown tables.
 #![allow(dead_code)]
 
-use std::fmt::Write as _;
+use dem_plot::{Colour, Legend, LineChart, Scale, Series};
 
 /// A series of (cost, error) points, drawn as markers joined by a line in the given order.
 /// Points with a non-positive or non-finite coordinate cannot be drawn on log axes and are
-/// left out (the table still reports them).
+/// left out by `dem-plot` (the table still reports them).
 pub struct LogSeries<'a> {
     pub name: &'a str,
     pub points: &'a [(f64, f64)],
-    pub color: &'a str,
+    pub color: Colour,
 }
 
 /// The colours of the chart series, in order.
-pub const COLORS: [&str; 8] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
-];
+pub const COLORS: [Colour; 8] = dem_plot::PALETTE;
 
-fn drawable(p: &(f64, f64)) -> bool {
-    p.0.is_finite() && p.1.is_finite() && p.0 > 0.0 && p.1 > 0.0
-}
-
-/// The decades covering [lo, hi] (at least one).
-fn decades(lo: f64, hi: f64) -> (i32, i32) {
-    let a = lo.log10().floor() as i32;
-    let b = (hi.log10().ceil() as i32).max(a + 1);
-    (a, b)
-}
-
-fn decade_label(k: i32) -> String {
-    match k {
-        0 => "1".into(),
-        1 => "10".into(),
-        -1 => "0.1".into(),
-        _ => format!("1e{k}"),
-    }
-}
-
-/// A log–log plot as an SVG document: `x_label` for the cost, `y_label` for the error,
-/// optional `notes` (lines of text under the legend).
+/// A log–log chart with markers: `x_label` for the cost, `y_label` for the error, optional
+/// `notes` (lines of text beside the plot), the legend below the plot's data.
 pub fn log_log_plot(
     title: &str,
     x_label: &str,
     y_label: &str,
     series: &[LogSeries<'_>],
     notes: &[&str],
-) -> String {
-    let (w, h) = (840.0, 520.0);
-    let (ml, mr, mt, mb) = (80.0, 290.0, 40.0, 60.0);
-    let pts = series
+) -> LineChart {
+    let mut chart = LineChart::new(title, x_label, y_label)
+        .scales(Scale::Log, Scale::Log)
+        .legend(Legend::LowerLeft)
+        .size(960, 560);
+    chart.series = series
         .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|p| drawable(p));
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for &(x, y) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    }
-    if !x0.is_finite() {
-        (x0, x1) = (1.0, 10.0);
-    }
-    if !y0.is_finite() {
-        (y0, y1) = (1.0, 10.0);
-    }
-    let (xa, xb) = decades(x0, x1);
-    let (ya, yb) = decades(y0, y1);
-    let sx = |x: f64| ml + (x.log10() - xa as f64) / (xb - xa) as f64 * (w - ml - mr);
-    let sy = |y: f64| h - mb - (y.log10() - ya as f64) / (yb - ya) as f64 * (h - mt - mb);
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="13">
-<rect width="100%" height="100%" fill="white"/>
-<text x="{}" y="24" text-anchor="middle" font-size="15">{title}</text>
-"#,
-        (ml + w - mr) / 2.0
-    );
-    for k in xa..=xb {
-        let x = sx(10f64.powi(k));
-        let _ = writeln!(
-            s,
-            r##"<line x1="{x:.1}" y1="{mt:.1}" x2="{x:.1}" y2="{:.1}" stroke="#ddd"/><text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
-            h - mb,
-            h - mb + 18.0,
-            decade_label(k)
-        );
-    }
-    for k in ya..=yb {
-        let y = sy(10f64.powi(k));
-        let _ = writeln!(
-            s,
-            r##"<line x1="{ml:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
-            w - mr,
-            ml - 6.0,
-            y + 4.0,
-            decade_label(k)
-        );
-    }
-    let _ = writeln!(
-        s,
-        r#"<rect x="{ml}" y="{mt}" width="{}" height="{}" fill="none" stroke="black"/>
-<text x="{}" y="{}" text-anchor="middle">{x_label}</text>
-<text x="18" y="{}" text-anchor="middle" transform="rotate(-90 18 {})">{y_label}</text>"#,
-        w - ml - mr,
-        h - mt - mb,
-        (ml + w - mr) / 2.0,
-        h - 15.0,
-        (mt + h - mb) / 2.0,
-        (mt + h - mb) / 2.0
-    );
-    let lx = w - mr + 12.0;
-    for (k, ser) in series.iter().enumerate() {
-        let shown: Vec<(f64, f64)> = ser.points.iter().copied().filter(drawable).collect();
-        let path: Vec<String> = shown
-            .iter()
-            .map(|&(x, y)| format!("{:.2},{:.2}", sx(x), sy(y)))
-            .collect();
-        let _ = writeln!(
-            s,
-            r#"<polyline fill="none" stroke="{}" stroke-width="1.4" points="{}"/>"#,
-            ser.color,
-            path.join(" ")
-        );
-        for &(x, y) in &shown {
-            let _ = writeln!(
-                s,
-                r#"<circle cx="{:.2}" cy="{:.2}" r="3.2" fill="{}"/>"#,
-                sx(x),
-                sy(y),
-                ser.color
-            );
-        }
-        let ly = mt + 14.0 + 18.0 * k as f64;
-        let _ = writeln!(
-            s,
-            r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{}" stroke-width="2"/><circle cx="{}" cy="{ly}" r="3.2" fill="{}"/><text x="{}" y="{}">{}</text>"#,
-            lx + 24.0,
-            ser.color,
-            lx + 12.0,
-            ser.color,
-            lx + 30.0,
-            ly + 4.0,
-            ser.name
-        );
-    }
-    for (k, note) in notes.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            r##"<text x="{lx}" y="{}" font-size="11" fill="#444">{note}</text>"##,
-            mt + 30.0 + 18.0 * (series.len() + k) as f64
-        );
-    }
-    s.push_str("</svg>\n");
-    s
+        .map(|s| {
+            Series::new(s.name, s.points.to_vec())
+                .colour(s.color)
+                .markers()
+        })
+        .collect();
+    chart.notes = notes.iter().map(|n| n.to_string()).collect();
+    chart
 }
 
-/// Writes `svg` to `path`, creating its directory.
-pub fn write_figure(path: &std::path::Path, svg: &str) -> std::io::Result<()> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
-    }
-    std::fs::write(path, svg)
+/// Writes `chart` to `path`, creating its directory.
+pub fn write_figure(path: &std::path::Path, chart: &LineChart) -> Result<(), dem_plot::PlotError> {
+    dem_plot::write_line_chart(path, chart)
 }
 
 /// A number for a table: three significant digits, or the text of a failed run.

@@ -344,7 +344,10 @@ fn output_intervals_must_be_positive() {
 #[test]
 fn plots_are_written_at_the_end_of_a_run_and_named() {
     let out = scratch("plots");
-    let scene = SMALL.replace("[output]\n", "title = \"ten hexagons\"\n[output]\nplots = true\n");
+    let scene = SMALL.replace(
+        "[output]\n",
+        "title = \"ten hexagons\"\n[output]\nplots = true\n",
+    );
     // The title is a top-level key: move it before the first table.
     let scene = format!(
         "title = \"ten hexagons\"\n{}",
@@ -377,7 +380,13 @@ fn plots_are_written_at_the_end_of_a_run_and_named() {
         .split("<polyline")
         .skip(1)
         .filter(|l| {
-            let points = l.split("points=\"").nth(1).unwrap().split('"').next().unwrap();
+            let points = l
+                .split("points=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap();
             points.split_whitespace().count() == 3
         })
         .count();
@@ -416,5 +425,8 @@ fn an_unknown_plot_is_an_error_naming_the_key() {
     assert!(e.contains("plots") && e.contains("stress"), "{e}");
     let scene = SMALL.replace("[output]\n", "[output]\nplots = 3\n");
     let e = SceneFile::parse(&scene, None).unwrap_err().to_string();
-    assert!(e.contains("plots") && e.contains("true, false or a list"), "{e}");
+    assert!(
+        e.contains("plots") && e.contains("true, false or a list"),
+        "{e}"
+    );
 }
