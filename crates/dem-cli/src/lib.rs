@@ -169,7 +169,7 @@ impl SceneFile {
     /// Checks, builds and runs the scene, writing its output.
     pub fn run(&self, options: &RunOptions) -> Result<RunReport, SceneError> {
         match self.job(Job::Run(options.clone()))? {
-            Outcome::Ran(report) => Ok(report),
+            Outcome::Ran(report) => Ok(*report),
             Outcome::Checked(_) => unreachable!("a run job runs"),
         }
     }
@@ -223,7 +223,7 @@ impl SceneFile {
             options: options.clone(),
         };
         match file.job(job)? {
-            Outcome::Ran(report) => Ok(report),
+            Outcome::Ran(report) => Ok(*report),
             Outcome::Checked(_) => unreachable!("a resume job runs"),
         }
     }

@@ -212,7 +212,7 @@ impl std::fmt::Display for RunReport {
 /// The outcome of a job.
 pub(crate) enum Outcome {
     Checked(CheckReport),
-    Ran(RunReport),
+    Ran(Box<RunReport>),
 }
 
 /// Where the output goes, and how often.
@@ -596,7 +596,7 @@ fn run<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
         }
         None => Vec::new(),
     };
-    Ok(Outcome::Ran(RunReport {
+    Ok(Outcome::Ran(Box::new(RunReport {
         check,
         steps: taken,
         time: sim.time(),
@@ -608,7 +608,7 @@ fn run<C: SavedLaw, B: SavedModel, I: SavedIntegrator>(
         vtk: vtk.map(|v| (v.pvd_path(), v.frame_count())),
         checkpoint: saving.map(|(path, _)| path),
         plots,
-    }))
+    })))
 }
 
 /// The state at the start of the run, which the plots compare with.

@@ -184,8 +184,11 @@ impl<S: SimulationView + ?Sized + 'static> ChartRecorder<S> {
     }
 }
 
-/// The terms of the energy chart, with their names.
-const ENERGY_TERMS: [(&str, fn(&EnergyLedger) -> f64); 5] = [
+/// A term of the energy chart: its name and how it is read from the ledger.
+type Term = (&'static str, fn(&EnergyLedger) -> f64);
+
+/// The terms of the energy chart.
+const ENERGY_TERMS: [Term; 5] = [
     ("kinetic", |e| e.kinetic),
     ("elastic", |e| e.elastic),
     ("dissipated", |e| e.dissipated()),
