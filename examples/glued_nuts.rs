@@ -346,6 +346,7 @@ fn simulate_with<I: Integrator>(
             "displacement of the upper row (mm)",
             "load (N)",
         )
+        .legend(dem_plot::Legend::UpperRight)
         .series(Series::new("upper row", curve).colour(COLOURS[1]))
         .series(Series::new("lower row", floor).colour(COLOURS[0])),
     )?;
@@ -452,7 +453,8 @@ fn study(o: &Options) -> Result<(), DemError> {
             ),
             "displacement of the upper row (mm)",
             "load (N)",
-        );
+        )
+        .legend(dem_plot::Legend::UpperRight);
         chart.series = curves
             .into_iter()
             .zip(COLOURS)
