@@ -13,10 +13,9 @@
 
 mod common;
 
-use common::chart::COLORS;
 use common::cli::{self, Args};
-use common::svg;
 use dem_core::DemError;
+use dem_plot::{LineChart, Series};
 use std::path::PathBuf;
 
 struct Options {
@@ -109,24 +108,20 @@ fn run(o: &Options) -> Result<(), DemError> {
         .iter()
         .map(|(n, _)| n)
         .chain(o.lines.iter().map(|(n, _)| n));
-    let series: Vec<svg::Series<'_>> = names
+    let mut chart = LineChart::new(
+        "L-shape test after the first break: load against displacement",
+        "displacement of the loaded edge (mm)",
+        "load (MN per m of thickness)",
+    );
+    chart.series = names
         .zip(&curves)
         .enumerate()
-        .map(|(k, (name, points))| svg::Series {
-            name,
-            points,
-            color: COLORS[k % COLORS.len()],
+        .map(|(k, (name, points))| {
+            Series::new(name.as_str(), points.clone())
+                .colour(dem_plot::PALETTE[k % dem_plot::PALETTE.len()])
         })
         .collect();
-    std::fs::write(
-        &o.out,
-        svg::line_plot(
-            "L-shape test after the first break: load against displacement",
-            "displacement of the loaded edge (mm)",
-            "load (MN per m of thickness)",
-            &series,
-        ),
-    )?;
+    dem_plot::write_line_chart(&o.out, &chart).map_err(|e| DemError::observer(e.to_string()))?;
     println!("wrote {}", o.out.display());
     Ok(())
 }

@@ -35,17 +35,33 @@ fn the_glued_nuts_scene_gives_the_examples_bits() {
     std::fs::remove_dir_all(&dir).unwrap();
 
     // The scene's speed, 1 mm/s, from the first step (the example ramps up to its own).
-    let example = glued_nuts::glued_nuts(DamageBeamParameters::glued_nuts(), 0.0, 1e-3, VelocityVerlet)
-        .unwrap();
+    let example = glued_nuts::glued_nuts(
+        DamageBeamParameters::glued_nuts(),
+        0.0,
+        1e-3,
+        VelocityVerlet,
+    )
+    .unwrap();
     let mut sim = example.builder.build().unwrap();
     sim.run(STEPS, &mut ()).unwrap();
 
     assert_eq!(from_scene.step_count(), sim.step_count());
-    assert!(sim.bond_states().any(|(_, beam)| beam.damage() > 0.0), "the glue is damaged");
+    assert!(
+        sim.bond_states().any(|(_, beam)| beam.damage() > 0.0),
+        "the glue is damaged"
+    );
     for i in 0..sim.particle_count() {
         let (a, b) = (from_scene.dofs()[i], sim.dofs()[i]);
-        assert_eq!(a.q.to_array().map(f64::to_bits), b.q.to_array().map(f64::to_bits), "nut {i}");
-        assert_eq!(a.v.to_array().map(f64::to_bits), b.v.to_array().map(f64::to_bits), "nut {i}");
+        assert_eq!(
+            a.q.to_array().map(f64::to_bits),
+            b.q.to_array().map(f64::to_bits),
+            "nut {i}"
+        );
+        assert_eq!(
+            a.v.to_array().map(f64::to_bits),
+            b.v.to_array().map(f64::to_bits),
+            "nut {i}"
+        );
     }
     assert_eq!(from_scene.energy(), sim.energy());
     assert_eq!(from_scene.bond_count(), sim.bond_count());

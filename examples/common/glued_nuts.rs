@@ -2,6 +2,7 @@
 //! with `tests/scene_pairs.rs`, which runs `scenes/glued_nuts.toml` through the `dem`
 //! runner beside this builder and asks for the same bits.
 
+use dem_core::SimulationBuilder;
 use dem_core::bonds_from_adjacency;
 use dem_core::cohesion::{DamageBeam, DamageBeamParameters};
 use dem_core::mesh::{Specimen, glued_nut_specimen};

@@ -180,7 +180,7 @@ impl SceneFile {
     /// Checks, builds and runs the scene, writing its output.
     pub fn run(&self, options: &RunOptions) -> Result<RunReport, SceneError> {
         match self.job(Job::Run(options.clone()))? {
-            Outcome::Ran(report) => Ok(report),
+            Outcome::Ran(report) => Ok(*report),
             Outcome::Checked(_) => unreachable!("a run job runs"),
         }
     }
@@ -234,7 +234,7 @@ impl SceneFile {
             options: options.clone(),
         };
         match file.job(job)? {
-            Outcome::Ran(report) => Ok(report),
+            Outcome::Ran(report) => Ok(*report),
             Outcome::Checked(_) => unreachable!("a resume job runs"),
         }
     }
@@ -255,6 +255,8 @@ impl SceneFile {
                 csv: o.csv_every.map(|every| (every, o.energy_csv.clone())),
                 vtk_every: o.vtk_every,
                 checkpoint_every: o.checkpoint_every,
+                plots: o.plots.clone(),
+                title: self.scene.title.clone(),
                 scene: self.text.clone(),
                 scene_path: self.path.as_ref().map(|p| p.display().to_string()),
             }),

@@ -499,7 +499,11 @@ fn specimen(s: &SpecimenSpec, density: f64, thickness: f64) -> Result<Made, Scen
             let outline =
                 Outline::rectangle(DVec2::ZERO, DVec2::new(w, h)).map_err(mesh_error(T))?;
             // One cell per spacing² of the outline.
-            within_limit(format!("{T}.spacing"), l.spacing, (w / l.spacing) * (h / l.spacing))?;
+            within_limit(
+                format!("{T}.spacing"),
+                l.spacing,
+                (w / l.spacing) * (h / l.spacing),
+            )?;
             Ok(from_cells(
                 lattice.build(&outline).map_err(mesh_error(T))?,
                 T,

@@ -131,9 +131,17 @@ fn the_shortened_samples_are_valid_scenes() {
 #[test]
 fn a_specimen_beyond_the_runners_limit_is_refused_by_its_key() {
     let cases = [
-        ("count = 120\n", "count = 100000000000\n", "specimen.random_polygons.count"),
+        (
+            "count = 120\n",
+            "count = 100000000000\n",
+            "specimen.random_polygons.count",
+        ),
         ("lines = 5\n", "lines = 5000000\n", "specimen.hexagons"),
-        ("spacing = 0.0101\n", "spacing = 1e-300\n", "specimen.random_lattice.spacing"),
+        (
+            "spacing = 0.0101\n",
+            "spacing = 1e-300\n",
+            "specimen.random_lattice.spacing",
+        ),
     ];
     for (from, to, key) in cases {
         let base = SCENES
@@ -178,7 +186,10 @@ fn every_value_replaced_by_an_edge_number_never_panics() {
     }
     // About 40 values × 7 numbers: most numbers parse where a number stands, and most of
     // those are out of range.
-    assert!(parsed > 100 && refused > 50, "parsed {parsed}, refused {refused}");
+    assert!(
+        parsed > 100 && refused > 50,
+        "parsed {parsed}, refused {refused}"
+    );
 }
 
 proptest! {
@@ -230,4 +241,3 @@ proptest! {
         }
     }
 }
-

@@ -76,7 +76,13 @@ fn lattice() -> Bonded {
     let mut sim: Bonded = Simulation::builder(law())
         .particles(particles)
         .motion(&[0], Motion::Fixed)
-        .motion(&[1], Motion::Prescribed { velocity: DVec2::new(0.0, 1e-3), angular_velocity: 0.0 })
+        .motion(
+            &[1],
+            Motion::Prescribed {
+                velocity: DVec2::new(0.0, 1e-3),
+                angular_velocity: 0.0,
+            },
+        )
         .cohesion(model, bonds)
         .integrator(VelocityVerlet)
         .dt(1e-8)
@@ -122,7 +128,10 @@ where
 }
 
 /// The four inputs of `case` against the checkpoint of `sim`.
-fn fuzz_checkpoint<C, B, I>(sim: &Simulation<C, B, I>, case: &fuzz::Case) -> Result<(), TestCaseError>
+fn fuzz_checkpoint<C, B, I>(
+    sim: &Simulation<C, B, I>,
+    case: &fuzz::Case,
+) -> Result<(), TestCaseError>
 where
     C: ContactLaw + Clone,
     B: CohesionModel + Clone,
@@ -135,7 +144,10 @@ where
     prop_assert!(load_and_step::<C, B, I>(&file), "the sample is refused");
 
     // Random bytes, alone and as a framed payload.
-    prop_assert!(!load_and_step::<C, B, I>(&case.raw), "random bytes were accepted");
+    prop_assert!(
+        !load_and_step::<C, B, I>(&case.raw),
+        "random bytes were accepted"
+    );
     load_and_step::<C, B, I>(&framed(&types, &case.raw));
 
     // The real payload with byte edits, framed again so that the checksum holds.
@@ -158,7 +170,10 @@ where
     let json = serde_json::to_string(&sim.to_checkpoint()).unwrap();
     let replaced = fuzz::with_replaced_node(&json, case.node, &case.replacement);
     if let Ok(checkpoint) = serde_json::from_str::<Checkpoint<C, B, I>>(&replaced) {
-        load_and_step::<C, B, I>(&framed(&types, &postcard::to_allocvec(&checkpoint).unwrap()));
+        load_and_step::<C, B, I>(&framed(
+            &types,
+            &postcard::to_allocvec(&checkpoint).unwrap(),
+        ));
     }
     Ok(())
 }
