@@ -176,6 +176,12 @@ impl std::fmt::Display for RunReport {
             e.friction_dissipation
         )?;
         writeln!(f, "  dissipated, bonds    {:>13.6e}", e.bond_dissipation)?;
+        if e.load_work != 0.0 {
+            writeln!(f, "  work of loads        {:>13.6e}", e.load_work)?;
+        }
+        if e.numerical_damping != 0.0 {
+            writeln!(f, "  numerical damping    {:>13.6e}", e.numerical_damping)?;
+        }
         if e.removed != 0.0 {
             writeln!(f, "  removed particles    {:>13.6e}", e.removed)?;
         }

@@ -57,10 +57,8 @@ fn resume_continues_a_stopped_run_to_its_end() {
     let scene_file = dir.join("scene.toml");
     let scene_text = std::fs::read_to_string(scene("default.toml"))
         .unwrap()
-        .replace(
-            "csv_every = 500",
-            "csv_every = 50\ncheckpoint_every = 100\nvtk_every = 100",
-        );
+        .replace("csv_every = 500", "csv_every = 50\ncheckpoint_every = 100")
+        .replace("vtk_every = 2500", "vtk_every = 100");
     std::fs::write(&scene_file, scene_text).unwrap();
     let out_dir = dir.join("out");
     let (scene_path, out_path) = (scene_file.to_str().unwrap(), out_dir.to_str().unwrap());

@@ -173,7 +173,7 @@ const LOG_RHO_NOISE: f64 = 1e-12;
 /// tolerance is below the spacing of the numbers, and it would never be met (the scene
 /// fuzz test found that hang).
 fn largest_stable(guess: f64, stable: impl Fn(f64) -> bool) -> f64 {
-    if !(guess > 0.0) {
+    if guess.is_nan() || guess <= 0.0 {
         // Below the smallest f64: no step to offer.
         return 0.0;
     }
