@@ -4,20 +4,13 @@
 
 mod common;
 
+use common::{Law, framed, law};
+
 use dem_core::cohesion::{BrittleBeam, BrittleBeamParameters};
 use dem_core::mesh::{Outline, RandomLattice};
 use dem_core::prelude::*;
 use dem_core::{Checkpoint, bonds_from_adjacency};
 use dem_io::{CheckpointError, FORMAT_VERSION, MAGIC};
-
-type Law = Composite<FengOwen, CoulombSpring>;
-
-fn law() -> Law {
-    Composite::new(
-        FengOwen::new(1e10, 1e2).unwrap(),
-        CoulombSpring::new(1e8, 0.4).unwrap(),
-    )
-}
 
 /// A small pack after a few steps: contacts, walls, a history.
 fn small() -> Simulation<Law> {
@@ -33,19 +26,6 @@ fn small() -> Simulation<Law> {
 
 fn load(bytes: &[u8]) -> Result<Simulation<Law>, CheckpointError> {
     dem_io::from_bytes(bytes)
-}
-
-/// A file around `types` and `payload`, laid out as the crate docs say.
-fn framed(types: &[String; 3], payload: &[u8]) -> Vec<u8> {
-    let mut body = postcard::to_allocvec(types).unwrap();
-    body.extend_from_slice(payload);
-    let mut out = MAGIC.to_vec();
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
-    out.extend_from_slice(&body);
-    let crc = crc32fast::hash(&out);
-    out.extend_from_slice(&crc.to_le_bytes());
-    out
 }
 
 /// The file of a checkpoint changed through its JSON form by `edit`.

@@ -11,9 +11,11 @@
 //! `DemError`, without panicking either. Two samples: a frictional pack with walls (Gear)
 //! and a lattice of brittle beams (Verlet).
 
+mod common;
 #[path = "../../dem-geom/tests/common/fuzz.rs"]
 mod fuzz;
 
+use common::{Law, framed, law};
 use dem_core::Checkpoint;
 use dem_core::bonds_from_adjacency;
 use dem_core::cohesion::{BrittleBeam, BrittleBeamParameters, CohesionModel};
@@ -21,19 +23,9 @@ use dem_core::contact::ContactLaw;
 use dem_core::integrate::Integrator;
 use dem_core::mesh::{Outline, RandomLattice};
 use dem_core::prelude::*;
-use dem_io::{FORMAT_VERSION, MAGIC};
 use proptest::prelude::*;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
-
-type Law = Composite<FengOwen, CoulombSpring>;
-
-fn law() -> Law {
-    Composite::new(
-        FengOwen::new(1e10, 1e2).unwrap(),
-        CoulombSpring::new(1e8, 0.4).unwrap(),
-    )
-}
 
 /// A pack of six squares in a box, after a few steps: contacts with friction history,
 /// walls, an integrator history.
@@ -90,20 +82,6 @@ fn lattice() -> Bonded {
         .unwrap();
     sim.run(30, &mut ()).unwrap();
     sim
-}
-
-/// A checkpoint file around `types` and `payload`, framed as the crate docs say, with a
-/// correct checksum.
-fn framed(types: &[String; 3], payload: &[u8]) -> Vec<u8> {
-    let mut body = postcard::to_allocvec(types).unwrap();
-    body.extend_from_slice(payload);
-    let mut out = MAGIC.to_vec();
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
-    out.extend_from_slice(&body);
-    let crc = crc32fast::hash(&out);
-    out.extend_from_slice(&crc.to_le_bytes());
-    out
 }
 
 /// Loads `bytes`; an accepted simulation takes five steps. Returns whether it was accepted.

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use dem_core::prelude::*;
+use dem_io::{FORMAT_VERSION, MAGIC};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -130,4 +131,29 @@ where
         bits.extend(format!("{e:?}").bytes().map(u64::from));
     }
     bits
+}
+
+/// The frictional law of the checkpoint-error and checkpoint-fuzz tests.
+pub type Law = Composite<FengOwen, CoulombSpring>;
+
+/// Eq. 7 (E_n = 1e10 N/m⁴, γ_n = 100 1/s) with eq. 9 (k_t = 1e8 N/m, μ = 0.4).
+pub fn law() -> Law {
+    Composite::new(
+        FengOwen::new(1e10, 1e2).unwrap(),
+        CoulombSpring::new(1e8, 0.4).unwrap(),
+    )
+}
+
+/// A checkpoint file around `types` and `payload`, laid out as the crate docs say, with a
+/// correct checksum.
+pub fn framed(types: &[String; 3], payload: &[u8]) -> Vec<u8> {
+    let mut body = postcard::to_allocvec(types).unwrap();
+    body.extend_from_slice(payload);
+    let mut out = MAGIC.to_vec();
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    out.extend_from_slice(&body);
+    let crc = crc32fast::hash(&out);
+    out.extend_from_slice(&crc.to_le_bytes());
+    out
 }
