@@ -10,7 +10,7 @@ use dem_core::cohesion::{BrittleBeam, BrittleBeamParameters};
 use dem_core::mesh::{Outline, RandomLattice};
 use dem_core::prelude::*;
 use dem_core::{Checkpoint, bonds_from_adjacency};
-use dem_io::{CheckpointError, FORMAT_VERSION, MAGIC};
+use dem_io::{CheckpointError, FORMAT_VERSION};
 
 /// A small pack after a few steps: contacts, walls, a history.
 fn small() -> Simulation<Law> {
